@@ -1,0 +1,1 @@
+# Benchmarks: built with the project, never run as tests. Figures go to bench/README.md.

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# CADInspect developer entry point.
+#   ./dev.sh demo    install what is missing, build, inspect the demo part
+#   ./dev.sh test    install what is missing, build, run every test (non-zero on any failure)
+#   ./dev.sh build   install what is missing and build only
+#   ./dev.sh bench   build and run the benchmarks (figures for bench/README.md)
+set -euo pipefail
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+BUILD_DIR=${CADINSPECT_BUILD_DIR:-$ROOT/build}
+
+# Debian 12 packages the project builds and tests with (README "Packages").
+PACKAGES=(
+  build-essential cmake ninja-build ccache pkg-config
+  libeigen3-dev libtbb-dev libembree-dev
+  libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
+  libocct-data-exchange-dev libocct-ocaf-dev
+  libnanoflann-dev libflann-dev
+  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
+  libhpdf-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  qtbase5-dev libvtk9-dev libvtk9-qt-dev
+  poppler-utils xvfb xauth
+)
+
+install_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "dev.sh: installing ${#missing[@]} Debian packages: ${missing[*]}" >&2
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+build() {
+  install_packages
+  local generator=()
+  command -v ninja >/dev/null && generator=(-G Ninja)
+  if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+    cmake -S "$ROOT" -B "$BUILD_DIR" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  fi
+  cmake --build "$BUILD_DIR" -j "$(nproc)"
+}
+
+# Runs a command with an X display: GUI tests need one; Xvfb when none is set.
+with_display() {
+  if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then
+    xvfb-run -a -s "-screen 0 1600x1200x24" "$@"
+  else
+    "$@"
+  fi
+}
+
+case "${1:-}" in
+  build)
+    build
+    ;;
+  test)
+    build
+    cd "$BUILD_DIR"
+    with_display ctest --output-on-failure -j "$(nproc)" "${@:2}"
+    ;;
+  demo)
+    build
+    exec "$ROOT/fixtures/demo/run_demo.sh" "$BUILD_DIR/app/cadinspect"
+    ;;
+  bench)
+    build
+    "$ROOT/bench/run_all.sh" "$BUILD_DIR"
+    ;;
+  *)
+    echo "usage: ./dev.sh demo | test | build | bench" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,2 @@
+cadinspect_add_library(NAME reports
+  PUBLIC_DEPS cadinspect::inspect)

@@ -1,0 +1,1 @@
+# Tests of acquisition/ (one file per source file).

@@ -1,0 +1,1 @@
+# Tests of cad/ (one file per source file).

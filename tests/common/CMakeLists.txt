@@ -1,0 +1,6 @@
+cadinspect_add_test(common status_test SOURCES status_test.cpp)
+cadinspect_add_test(common rigid_transform_test SOURCES rigid_transform_test.cpp)
+cadinspect_add_test(common rng_test SOURCES rng_test.cpp)
+cadinspect_add_test(common atomic_file_test SOURCES atomic_file_test.cpp)
+cadinspect_add_test(common units_test SOURCES units_test.cpp)
+cadinspect_add_test(common progress_test SOURCES progress_test.cpp)

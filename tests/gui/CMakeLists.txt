@@ -1,0 +1,1 @@
+# Tests of gui/ (one file per source file).

@@ -1,0 +1,1 @@
+# Tests of inspect/ (one file per source file).

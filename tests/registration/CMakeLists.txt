@@ -1,0 +1,1 @@
+# Tests of registration/ (one file per source file).

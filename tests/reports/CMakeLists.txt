@@ -1,0 +1,1 @@
+# Tests of reports/ (one file per source file).

@@ -1,0 +1,1 @@
+# Tests of segmentation/ (one file per source file).

@@ -1,0 +1,70 @@
+#include "tests/testing/testing.h"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace cadinspect::testing {
+
+std::string FixturePath(const std::string& relative) {
+  const char* dir = std::getenv("CADINSPECT_FIXTURE_DIR");
+  return std::string(dir ? dir : "fixtures") + "/" + relative;
+}
+
+std::string SharedPath(const std::string& relative) {
+  const char* dir = std::getenv("CADINSPECT_SHARED_DIR");
+  if (!dir || !std::filesystem::is_directory(dir)) return "";
+  const std::string path = std::string(dir) + "/" + relative;
+  return std::filesystem::exists(path) ? path : "";
+}
+
+std::string CadinspectBinary() {
+  const char* bin = std::getenv("CADINSPECT_BIN");
+  return bin ? bin : "cadinspect";
+}
+
+std::string MakeTempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = "cadinspect_test";
+  if (info) name += std::string("_") + info->test_suite_name() + "_" + info->name();
+  for (char& c : name) {
+    if (c == '/') c = '_';
+  }
+  const auto dir = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+Rng& TestRng() {
+  static Rng rng(20261212);
+  return rng;
+}
+
+CommandResult RunCommand(const std::string& command) {
+  const std::string dir = MakeTempDir();
+  const std::string out_path = dir + "/cmd_out.txt";
+  const std::string err_path = dir + "/cmd_err.txt";
+  const std::string full = command + " >" + out_path + " 2>" + err_path + " </dev/null";
+  const int raw = std::system(full.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = ReadFile(out_path);
+  r.err = ReadFile(err_path);
+  return r;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace cadinspect::testing
