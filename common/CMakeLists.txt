@@ -1,11 +1,14 @@
 cadinspect_add_library(NAME common
   SOURCES
     atomic_file.cpp
+    file_parse.cpp
     logging.cpp
+    ply_format.cpp
     progress.cpp
     rigid_transform.cpp
     rng.cpp
     status.cpp
     units.cpp
-  PUBLIC_DEPS Eigen3::Eigen Threads::Threads)
+  PUBLIC_DEPS Eigen3::Eigen Threads::Threads
+  PRIVATE_DEPS TBB::tbb)
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)

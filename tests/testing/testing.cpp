@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <sstream>
 
@@ -37,7 +38,9 @@ std::string MakeTempDir() {
     if (c == '/') c = '_';
   }
   const auto dir = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  // Emptied on the first call of a test only: later calls return the same directory intact.
+  static std::set<std::string> made;
+  if (made.insert(dir.string()).second) std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
 }
@@ -48,7 +51,10 @@ Rng& TestRng() {
 }
 
 CommandResult RunCommand(const std::string& command) {
-  const std::string dir = MakeTempDir();
+  // Its own directory: the test's MakeTempDir() may hold the command's inputs.
+  std::string pattern = (std::filesystem::temp_directory_path() / "cadinspect_cmd_XXXXXX").string();
+  const char* dir_c = mkdtemp(pattern.data());
+  const std::string dir = dir_c ? dir_c : std::filesystem::temp_directory_path().string();
   const std::string out_path = dir + "/cmd_out.txt";
   const std::string err_path = dir + "/cmd_err.txt";
   const std::string full = command + " >" + out_path + " 2>" + err_path + " </dev/null";
@@ -57,6 +63,7 @@ CommandResult RunCommand(const std::string& command) {
   r.exit_code = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   r.out = ReadFile(out_path);
   r.err = ReadFile(err_path);
+  if (dir_c) std::filesystem::remove_all(dir);
   return r;
 }
 

@@ -18,7 +18,8 @@ std::string FixturePath(const std::string& relative);
 std::string SharedPath(const std::string& relative);
 // Path of the built cadinspect binary (CADINSPECT_BIN), for tests of the command line.
 std::string CadinspectBinary();
-// A fresh empty directory under the system temp dir, unique per test.
+// A directory under the system temp dir, unique per test: empty at the test's first call,
+// the same directory (contents kept) at later calls in that test.
 std::string MakeTempDir();
 // The test RNG, reseeded with a fixed seed before every test.
 Rng& TestRng();
