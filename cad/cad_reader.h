@@ -13,24 +13,45 @@
 namespace cadinspect {
 
 struct CadReadOptions {
-  // Tessellation chord deviation, mm; <= 0 means max(0.005 mm, 1e-4 of the bbox diagonal)...
-  // see cad/tessellation.h for the exact rule.
+  // Tessellation chord deviation, mm; <= 0 means max(0.005 mm, 1e-4 of the bounding-box
+  // diagonal) (the rule of cad/tessellation.h, EffectiveChordTolerance).
   double chord_tolerance_mm = 0.0;
-  // Angular deflection of the tessellation, degrees.
+  // Angular deflection of the tessellation, degrees; in (0, 90].
   double angular_tolerance_deg = 10.0;
   // Unit of a mesh file's coordinates (IGES/STEP carry their own unit).
   LengthUnit mesh_units = LengthUnit::kMillimetre;
   // STL region growing: neighbouring triangles whose normals differ by more than this start a
-  // new face, degrees.
+  // new face, degrees; in (0, 180).
   double feature_angle_deg = 30.0;
   bool Check(std::string* error) const;
 };
 
+enum class CadReadTermination {
+  kNotRun,
+  kSuccess,   // every face usable
+  kPartial,   // model usable, but some faces unsupported (listed in warnings)
+  kFailed,    // nothing usable: unreadable, malformed, no faces, every face unsupported
+  kCancelled,
+};
+const char* ToString(CadReadTermination termination);  // "not_run", "success", "partial", ...
+bool FromString(const std::string& text, CadReadTermination* termination);
+
 struct CadReadSummary {
+  CadReadTermination termination = CadReadTermination::kNotRun;
+  std::string message;
+  std::string format;                 // as CadModel::format
+  int num_faces = 0;
   std::vector<std::string> warnings;  // e.g. "face 12 (IGES DE 245): surface could not be converted to NURBS"
   int unsupported_faces = 0;
-  double read_seconds = 0.0;
-  double tessellate_seconds = 0.0;
+  double chord_tolerance_mm = 0.0;    // tessellation deflection used (0 for a read mesh)
+  size_t num_triangles = 0;
+  double read_seconds = 0.0;          // parsing and transfer (IGES/STEP) or mesh reading
+  double tessellate_seconds = 0.0;    // meshing (IGES/STEP) or region growing (meshes)
+  double convert_seconds = 0.0;       // faces to NURBS, trims, areas (IGES/STEP)
+  // One line: termination, format, faces, unsupported, triangles, seconds.
+  std::string BriefReport() const;
+  // Every figure and every warning, one per line.
+  std::string FullReport() const;
 };
 
 // Dispatches on content/extension (.igs/.iges, .stp/.step, .stl/.ply/.obj). Exit-code class

@@ -3,6 +3,7 @@
 // where" question every later stage asks.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -28,6 +29,17 @@ struct RayHit {
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
   bool found() const { return triangle >= 0; }
 };
+
+// Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection §5.1.5),
+// in double; barycentric receives the weights of a, b, c.
+Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                                       Eigen::Vector3d* barycentric);
+
+// Indices of points in Morton (Z-curve) order of their position in the points' bounding box
+// (non-finite points last): batch queries run in this order so that consecutive queries touch
+// the same part of the acceleration structure and surfaces (cache locality).
+std::vector<uint32_t> SpatialOrder(const std::vector<Eigen::Vector3d>& points);
 
 class MeshIndex {
  public:

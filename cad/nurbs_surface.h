@@ -59,7 +59,9 @@ class NurbsSurface {
 
   // Point only.
   Eigen::Vector3d Evaluate(double u, double v) const;
-  // Point and derivatives up to `order` (0, 1 or 2); (u, v) is clamped to the domain.
+  // Point and derivatives up to `order` (0, 1 or 2); (u, v) is clamped to the domain. A
+  // surface that failed Check() at construction evaluates to zeros. No heap allocation for
+  // degrees <= 9.
   SurfaceDerivatives Derivatives(double u, double v, int order = 2) const;
 
  private:
@@ -69,6 +71,8 @@ class NurbsSurface {
   std::vector<double> weights_;
   std::vector<Eigen::Vector4d> homogeneous_;  // (w x, w y, w z, w)
   bool rational_ = false;
+  bool valid_ = false;                // Check() passed at construction
+  int last_span_u_ = 0, last_span_v_ = 0;  // last non-empty knot span (for u = u_max)
 };
 
 }  // namespace cadinspect

@@ -10,6 +10,7 @@
 
 #include "cad/cad_model.h"
 #include "cad/closest_point.h"
+#include "cad/trim_region.h"
 #include "common/status.h"
 
 namespace cadinspect {
@@ -35,7 +36,36 @@ struct SurfaceProjection {
   bool found() const { return face_id > 0; }
 };
 
-// Projects p onto one face starting from uv_seed (Newton, clamped to the domain, trim respected).
+// A face made ready for repeated projections: its trim accelerator, its parametric box (the
+// face's uv_domain within the surface's domain) and which directions close on themselves
+// (a full cylinder's seam), where Newton wraps instead of clamping. The face must outlive it.
+class PreparedFace {
+ public:
+  explicit PreparedFace(const Face& face);
+  const Face& face() const { return *face_; }
+  const TrimRegion& trim() const { return trim_; }
+  const Eigen::AlignedBox2d& domain() const { return domain_; }
+  bool periodic_u() const { return periodic_[0]; }
+  bool periodic_v() const { return periodic_[1]; }
+  // True when the trim is the domain rectangle itself (no point-in-trim test needed).
+  bool untrimmed() const { return untrimmed_; }
+
+ private:
+  const Face* face_;
+  TrimRegion trim_;
+  Eigen::AlignedBox2d domain_;
+  bool periodic_[2] = {false, false};
+  bool untrimmed_ = false;
+};
+
+// Projects p onto one face starting from uv_seed: Newton on |r - s(u, v)|^2 with the
+// second-derivative term (Gauss-Newton / damped steps where the Hessian is not positive
+// definite), clamped to the domain (wrapped across a closed seam); a foot outside the trim is
+// replaced by the closest point along the trimming boundary (on_boundary). face_id 0 when the
+// face has no surface.
+SurfaceProjection ProjectOntoFace(const PreparedFace& face, const Eigen::Vector3d& p,
+                                  const Eigen::Vector2d& uv_seed, const ProjectionOptions& options);
+// Same, preparing the face on the fly (use PreparedFace for many points on one face).
 SurfaceProjection ProjectOntoFace(const Face& face, const Eigen::Vector3d& p,
                                   const Eigen::Vector2d& uv_seed, const ProjectionOptions& options);
 
@@ -47,7 +77,10 @@ class CadProjector {
                                              Status* status);
   ~CadProjector();
 
-  // Nearest face within max_distance_mm of p (face_id 0 when none).
+  // Nearest face within max_distance_mm of p (face_id 0 when none). When the first face's
+  // projection ends on its boundary or fails, every face whose tessellation lies within the
+  // tessellation distance + 2 chord tolerances is tried and the nearest exact foot wins;
+  // faces without a surface (STL regions) give the tessellation hit (exact = false).
   SurfaceProjection Project(const Eigen::Vector3d& p, double max_distance_mm =
                                 std::numeric_limits<double>::infinity()) const;
   // Batch form, parallel over all cores; out is resized to points.size().
@@ -61,9 +94,13 @@ class CadProjector {
 
  private:
   CadProjector(const CadModel& model, const ProjectionOptions& options, std::unique_ptr<MeshIndex> index);
+  // Projection seeded by one tessellation hit (the hit itself for faces without a surface).
+  SurfaceProjection ProjectHit(const ClosestPointHit& hit, const Eigen::Vector3d& p) const;
   const CadModel& model_;
   ProjectionOptions options_;
   std::unique_ptr<MeshIndex> index_;
+  std::vector<PreparedFace> prepared_;  // prepared_[id - 1]
+  double margin_mm_ = 0.0;              // tessellation-vs-exact distance margin
 };
 
 }  // namespace cadinspect

@@ -1,0 +1,381 @@
+#include "cad/occt_reader.h"
+
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepClass3d_SolidClassifier.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <Geom_OffsetSurface.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array2OfPnt.hxx>
+#include <STEPControl_Reader.hxx>
+#include <IGESControl_Reader.hxx>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <map>
+#include <set>
+
+#include "cad/cad_reader.h"
+#include "tests/cad/occt_test_shapes.h"
+#include "tests/testing/testing.h"
+
+namespace cadinspect {
+namespace {
+
+using ::testing::HasSubstr;
+constexpr double kPi = std::numbers::pi;
+
+// Where a face's outward normal points at the centroid (in uv) of its largest triangle: a
+// point of the trimmed face away from its edges. Returns false for faces without surface.
+bool InteriorPointAndNormal(const CadModel& model, int face_id, Eigen::Vector3d* p,
+                            Eigen::Vector3d* n) {
+  const Face& face = model.face(face_id);
+  if (!face.surface) return false;
+  int best = -1;
+  double best_area = 0.0;
+  for (size_t t = 0; t < model.mesh.triangles.size(); ++t) {
+    if (model.mesh.triangle_face_id[t] != face_id) continue;
+    const double a = model.mesh.TriangleArea(t);
+    if (a > best_area) best_area = a, best = static_cast<int>(t);
+  }
+  if (best < 0) return false;
+  const Eigen::Vector3i& tri = model.mesh.triangles[static_cast<size_t>(best)];
+  const Eigen::Vector2d uv = (model.mesh.vertex_uv[tri[0]] + model.mesh.vertex_uv[tri[1]] +
+                              model.mesh.vertex_uv[tri[2]]) / 3.0;
+  const SurfaceDerivatives d = face.surface->Derivatives(uv.x(), uv.y(), 1);
+  *p = d.p;
+  *n = face.OutwardSign() * d.su.cross(d.sv).normalized();
+  return true;
+}
+
+// Every face's outward normal leaves the solid: p + e n is outside, p - e n inside. e = 1 µm:
+// far above the classifier's 1e-7 mm tolerance, far below any wall thickness of the parts.
+void ExpectNormalsPointOutOfTheSolid(const TopoDS_Shape& solid, const CadModel& model) {
+  constexpr double kStepMm = 1e-3;
+  BRepClass3d_SolidClassifier classifier(solid);
+  for (const Face& face : model.faces) {
+    Eigen::Vector3d p, n;
+    if (!InteriorPointAndNormal(model, face.id, &p, &n)) continue;
+    const Eigen::Vector3d out = p + kStepMm * n, in = p - kStepMm * n;
+    classifier.Perform(gp_Pnt(out.x(), out.y(), out.z()), 1e-7);
+    EXPECT_EQ(classifier.State(), TopAbs_OUT) << "face " << face.id << " " << ToString(face.type);
+    classifier.Perform(gp_Pnt(in.x(), in.y(), in.z()), 1e-7);
+    EXPECT_EQ(classifier.State(), TopAbs_IN) << "face " << face.id << " " << ToString(face.type);
+  }
+}
+
+// Every interior tessellation vertex lies on its face's NURBS at its (u, v). Interior nodes
+// are evaluated on the OpenCASCADE surface (boundary nodes lie on the edge curves, off the
+// surface by the file's edge tolerance, so they count only with exact_edges, for shapes built
+// in memory), so only the reader's parameter map and conversion can move them: the
+// closed-form maps are exact, leaving rounding (1e-12 of the size); the sampled fallback
+// (revolution/extrusion faces) interpolates to about 1e-9 of the size.
+void ExpectVerticesOnNurbs(const CadModel& model, double size_mm, bool exact_edges = false) {
+  const Mesh& mesh = model.mesh;
+  // Boundary vertices: endpoints of edges used by one triangle of the face.
+  std::map<std::pair<int, int>, int> edge_use;
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    for (int c = 0; c < 3; ++c)
+      ++edge_use[std::minmax(t[c], t[(c + 1) % 3])];
+  std::vector<bool> boundary(mesh.vertices.size(), false);
+  for (const auto& [edge, uses] : edge_use)
+    if (uses == 1) boundary[edge.first] = boundary[edge.second] = true;
+  double worst = 0.0;
+  int checked = 0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Face& face = model.face(mesh.triangle_face_id[t]);
+    if (!face.surface) continue;
+    for (int c = 0; c < 3; ++c) {
+      const int v = mesh.triangles[t][c];
+      if (boundary[v] && !exact_edges) continue;
+      const Eigen::Vector2d& uv = mesh.vertex_uv[v];
+      worst = std::max(worst, (face.surface->Evaluate(uv.x(), uv.y()) - mesh.vertices[v]).norm());
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0);
+  EXPECT_LE(worst, 1e-9 * size_mm);
+}
+
+TEST(OcctReader, BoxWithHoleFacesTypesAreasAndNormals) {
+  const TopoDS_Shape shape = testing::BoxWithHole();
+  const CadModel model = testing::ModelOf(shape);
+  ASSERT_EQ(model.faces.size(), 7u);
+  int planes = 0, cylinders = 0;
+  double area = 0.0;
+  for (const Face& f : model.faces) {
+    EXPECT_TRUE(f.surface.has_value()) << f.id;
+    EXPECT_TRUE(f.unsupported_reason.empty()) << f.unsupported_reason;
+    planes += f.type == SurfaceType::kPlane;
+    cylinders += f.type == SurfaceType::kCylinder;
+    area += f.area_mm2;
+    ASSERT_TRUE(f.primitive.has_value());
+    EXPECT_FALSE(f.trim_loops_uv.empty());
+  }
+  EXPECT_EQ(planes, 6);
+  EXPECT_EQ(cylinders, 1);
+  const double r = testing::kHoleRadius;
+  const double exact = 2 * (testing::kBoxX * testing::kBoxY - kPi * r * r) +
+                       2 * testing::kBoxZ * (testing::kBoxX + testing::kBoxY) +
+                       2 * kPi * r * testing::kBoxZ;
+  // BRepGProp integrates with Gauss points: exact for these polynomial/trigonometric faces
+  // to its 1e-9 relative default.
+  EXPECT_NEAR(area, exact, 1e-8 * exact);
+  ExpectNormalsPointOutOfTheSolid(shape, model);
+  ExpectVerticesOnNurbs(model, 50.0, /*exact_edges=*/true);
+}
+
+TEST(OcctReader, PlanePrimitiveNormalIsOutwardAndHoleHasTwoLoops) {
+  const CadModel model = testing::ModelOf(testing::BoxWithHole());
+  int top = 0;
+  for (const Face& f : model.faces) {
+    if (f.type != SurfaceType::kPlane) continue;
+    const Eigen::Vector3d centre = f.bbox.center();
+    // Outward normal = away from the box centre, along one axis.
+    const Eigen::Vector3d away = centre - Eigen::Vector3d(20, 15, 10);
+    EXPECT_GT(f.primitive->axis.dot(away), 0.0) << "face " << f.id;
+    EXPECT_NEAR(std::abs(f.primitive->axis.maxCoeff()) + std::abs(f.primitive->axis.minCoeff()),
+                1.0, 1e-12);
+    if (f.primitive->axis.z() > 0.5) {
+      ++top;
+      ASSERT_EQ(f.trim_loops_uv.size(), 2u);  // outer rectangle, then the hole
+      for (const Eigen::Vector2d& uv : f.trim_loops_uv[1]) {
+        const Eigen::Vector3d p = f.surface->Evaluate(uv.x(), uv.y());
+        // Loop points lie on the hole's circle (pcurve evaluation: rounding only).
+        EXPECT_NEAR((p.head<2>() - Eigen::Vector2d(20, 15)).norm(), testing::kHoleRadius, 1e-9);
+        EXPECT_NEAR(p.z(), testing::kBoxZ, 1e-9);
+      }
+    }
+  }
+  EXPECT_EQ(top, 1);
+}
+
+// Closed forms of the converted analytic surfaces at random parameters of the NURBS domain:
+// the conversion is exact, so only rounding remains (1e-12 relative).
+TEST(OcctReader, AnalyticFacesConvertExactly) {
+  Rng& rng = testing::TestRng();
+  const double r = 25.0;
+  const CadModel sphere = testing::ModelOf(testing::Sphere(r, Eigen::Vector3d(1, 2, 3)));
+  const CadModel torus = testing::ModelOf(testing::Torus(30.0, 8.0));
+  const CadModel cone = testing::ModelOf(testing::Cone(10.0, 4.0, 12.0));
+  for (const CadModel* m : {&sphere, &torus, &cone}) {
+    for (const Face& f : m->faces) {
+      ASSERT_TRUE(f.surface.has_value());
+      const NurbsSurface& s = *f.surface;
+      for (int i = 0; i < 200; ++i) {
+        const double u = rng.Uniform(s.u_min(), s.u_max()), v = rng.Uniform(s.v_min(), s.v_max());
+        const Eigen::Vector3d p = s.Evaluate(u, v);
+        if (f.type == SurfaceType::kSphere) {
+          EXPECT_NEAR((p - Eigen::Vector3d(1, 2, 3)).norm(), r, 1e-12 * r);
+        } else if (f.type == SurfaceType::kTorus) {
+          const Eigen::Vector3d ring(p.x(), p.y(), 0.0);
+          EXPECT_NEAR((p - 30.0 * ring.normalized()).norm(), 8.0, 1e-12 * 30.0);
+        } else if (f.type == SurfaceType::kCone) {
+          // Radius falls linearly from 10 at z = 0 to 4 at z = 12.
+          EXPECT_NEAR(p.head<2>().norm(), 10.0 - 0.5 * p.z(), 1e-12 * 10.0);
+        }
+      }
+    }
+  }
+  for (const CadModel* m : {&sphere, &torus, &cone}) ExpectVerticesOnNurbs(*m, 60.0, true);
+  ExpectNormalsPointOutOfTheSolid(testing::Sphere(r, Eigen::Vector3d(1, 2, 3)), sphere);
+  ExpectNormalsPointOutOfTheSolid(testing::Torus(30.0, 8.0), torus);
+  ExpectNormalsPointOutOfTheSolid(testing::Cone(10.0, 4.0, 12.0), cone);
+}
+
+TEST(OcctReader, BossNormalsAndPrimitive) {
+  const TopoDS_Shape shape = testing::BoxWithBoss();
+  const CadModel model = testing::ModelOf(shape);
+  EXPECT_EQ(model.faces.size(), 8u);
+  bool found = false;
+  for (const Face& f : model.faces) {
+    if (f.type != SurfaceType::kCylinder) continue;
+    found = true;
+    EXPECT_NEAR(f.primitive->radius_mm, testing::kHoleRadius, 1e-12);
+    EXPECT_NEAR(std::abs(f.primitive->axis.z()), 1.0, 1e-12);
+  }
+  EXPECT_TRUE(found);
+  ExpectNormalsPointOutOfTheSolid(shape, model);
+}
+
+TEST(OcctReader, IgesRoundTripKeepsDirectoryEntryNumbers) {
+  const std::string path = testing::MakeTempDir() + "/box.igs";
+  ASSERT_TRUE(testing::WriteIges(testing::BoxWithHole(), path));
+  CadModel model;
+  CadReadSummary summary;
+  const Status status = ReadOcctFile(path, OcctFormat::kIges, CadReadOptions{}, &model, &summary);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(model.format, "iges");
+  ASSERT_EQ(model.faces.size(), 7u);
+  std::set<int> ids;
+  for (const Face& f : model.faces) {
+    EXPECT_GT(f.source_id, 0);
+    EXPECT_EQ(f.source_id % 2, 1) << "IGES DE numbers are odd";
+    ids.insert(f.source_id);
+  }
+  EXPECT_EQ(ids.size(), 7u);
+  EXPECT_EQ(summary.termination, CadReadTermination::kSuccess);
+}
+
+TEST(OcctReader, StepRoundTripKeepsEntityIds) {
+  const std::string path = testing::MakeTempDir() + "/box.stp";
+  ASSERT_TRUE(testing::WriteStep(testing::BoxWithHole(), path));
+  CadModel model;
+  const Status status = ReadOcctFile(path, OcctFormat::kStep, CadReadOptions{}, &model, nullptr);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  ASSERT_EQ(model.faces.size(), 7u);
+  std::set<int> ids;
+  for (const Face& f : model.faces) ids.insert(f.source_id);
+  EXPECT_EQ(ids.size(), 7u);
+  EXPECT_EQ(ids.count(0), 0u);
+  // #ids name ADVANCED_FACE entities of the file.
+  const std::string text = testing::ReadFile(path);
+  for (int id : ids) EXPECT_THAT(text, HasSubstr("#" + std::to_string(id) + " = ADVANCED_FACE"));
+}
+
+TEST(OcctReader, IgesInCentimetresComesOutInMillimetres) {
+  const std::string path = testing::MakeTempDir() + "/box_cm.igs";
+  ASSERT_TRUE(testing::WriteIges(testing::BoxWithHole(), path, "CM"));
+  // The global section declares centimetres (unit flag 2, name "CM").
+  EXPECT_THAT(testing::ReadFile(path), HasSubstr("2HCM"));
+  CadModel model;
+  ASSERT_TRUE(ReadOcctFile(path, OcctFormat::kIges, CadReadOptions{}, &model, nullptr).ok());
+  const Eigen::AlignedBox3d box = model.BoundingBox();
+  // Vertices of planar faces are exact; the file stores cm values printed to 1e-12 or so.
+  EXPECT_THAT(box.min(), EigenNear(Eigen::Vector3d(0, 0, 0), 1e-6));
+  EXPECT_THAT(box.max(), EigenNear(Eigen::Vector3d(testing::kBoxX, testing::kBoxY, testing::kBoxZ), 1e-6));
+}
+
+TEST(OcctReader, BadFilesAreInvalidInputNamingTheFile) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string step = dir + "/box.stp", iges = dir + "/box.igs";
+  ASSERT_TRUE(testing::WriteStep(testing::BoxWithHole(), step));
+  ASSERT_TRUE(testing::WriteIges(testing::BoxWithHole(), iges));
+  const auto truncate = [](const std::string& from, const std::string& to) {
+    const std::string text = testing::ReadFile(from);
+    std::ofstream(to, std::ios::binary) << text.substr(0, text.size() / 3);
+  };
+  truncate(step, dir + "/cut.stp");
+  truncate(iges, dir + "/cut.igs");
+  std::ofstream(dir + "/garbage.stp") << "ISO-10303-21;\nthis is not a step file\n";
+  std::ofstream(dir + "/empty.igs");
+  const std::vector<std::pair<std::string, OcctFormat>> cases = {
+      {dir + "/cut.stp", OcctFormat::kStep},     {dir + "/cut.igs", OcctFormat::kIges},
+      {dir + "/garbage.stp", OcctFormat::kStep}, {dir + "/empty.igs", OcctFormat::kIges},
+      {dir + "/missing.igs", OcctFormat::kIges}};
+  for (const auto& [path, format] : cases) {
+    CadModel model;
+    CadReadSummary summary;
+    const Status status = ReadOcctFile(path, format, CadReadOptions{}, &model, &summary);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidInput) << path << ": " << status.ToString();
+    EXPECT_THAT(status.message(), HasSubstr(path));
+    EXPECT_EQ(summary.termination, CadReadTermination::kFailed) << path;
+  }
+}
+
+TEST(OcctReader, CurvesOnlyIgesHasNoFaces) {
+  const std::string path = testing::MakeTempDir() + "/edge.igs";
+  ASSERT_TRUE(testing::WriteIges(BRepBuilderAPI_MakeEdge(gp_Pnt(0, 0, 0), gp_Pnt(10, 0, 0)).Shape(), path));
+  CadModel model;
+  CadReadSummary summary;
+  const Status status = ReadOcctFile(path, OcctFormat::kIges, CadReadOptions{}, &model, &summary);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
+  EXPECT_THAT(status.message(), HasSubstr(path));
+  EXPECT_THAT(status.message(), HasSubstr("no faces"));
+}
+
+// An offset of a B-spline has no exact NURBS: the face is kept, approximated to 1e-5 mm, and
+// the summary says so.
+TEST(OcctReader, OffsetFaceIsApproximatedWithAWarning) {
+  TColgp_Array2OfPnt poles(1, 3, 1, 3);
+  for (int i = 1; i <= 3; ++i)
+    for (int j = 1; j <= 3; ++j)
+      poles(i, j) = gp_Pnt(10.0 * i, 10.0 * j, (i == 2 && j == 2) ? 6.0 : 0.0);
+  TColStd_Array1OfReal knots(1, 2);
+  knots(1) = 0.0, knots(2) = 1.0;
+  TColStd_Array1OfInteger mults(1, 2);
+  mults(1) = mults(2) = 3;
+  const Handle(Geom_BSplineSurface) base = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 2, 2);
+  const Handle(Geom_OffsetSurface) offset = new Geom_OffsetSurface(base, 2.0);
+  const TopoDS_Shape face = BRepBuilderAPI_MakeFace(offset, 0.0, 1.0, 0.0, 1.0, 1e-7).Shape();
+  CadModel model;
+  CadReadSummary summary;
+  ASSERT_TRUE(CadModelFromShape(face, CadReadOptions{}, &model, &summary).ok()) << summary.message;
+  ASSERT_EQ(model.faces.size(), 1u);
+  const Face& f = model.faces[0];
+  EXPECT_EQ(f.type, SurfaceType::kOffset);
+  ASSERT_TRUE(f.surface.has_value());
+  ASSERT_FALSE(summary.warnings.empty());
+  EXPECT_THAT(summary.warnings[0], HasSubstr("approximated within"));
+  // Same parameters as the offset surface, within the reader's acceptance bound for an
+  // approximation (10 x its 1e-5 mm target).
+  Rng& rng = testing::TestRng();
+  for (int i = 0; i < 100; ++i) {
+    const double u = rng.Uniform(0.0, 1.0), v = rng.Uniform(0.0, 1.0);
+    const gp_Pnt p = offset->Value(u, v);
+    EXPECT_LE((f.surface->Evaluate(u, v) - Eigen::Vector3d(p.X(), p.Y(), p.Z())).norm(), 1e-4);
+  }
+}
+
+struct RealModel {
+  const char* path;
+  OcctFormat format;
+  size_t faces;
+  bool solid;
+};
+
+class RealData : public ::testing::TestWithParam<RealModel> {};
+
+TEST_P(RealData, FaceCountsNurbsAndOutwardNormals) {
+  const RealModel& m = GetParam();
+  const std::string path = testing::SharedPath(m.path);
+  if (path.empty()) GTEST_SKIP() << "no ../shared/" << m.path;
+  CadModel model;
+  CadReadSummary summary;
+  const Status status = ReadOcctFile(path, m.format, CadReadOptions{}, &model, &summary);
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(model.faces.size(), m.faces);
+  EXPECT_EQ(summary.unsupported_faces, 0) << summary.FullReport();
+  for (const Face& f : model.faces) {
+    EXPECT_TRUE(f.surface.has_value()) << "face " << f.id << ": " << f.unsupported_reason;
+    EXPECT_GT(f.source_id, 0) << "face " << f.id;
+    EXPECT_GT(f.area_mm2, 0.0) << "face " << f.id;
+  }
+  const double size = model.BoundingBox().diagonal().norm();
+  ExpectVerticesOnNurbs(model, size);
+  if (!m.solid) return;
+  TopoDS_Shape shape;
+  if (m.format == OcctFormat::kStep) {
+    STEPControl_Reader reader;
+    ASSERT_EQ(reader.ReadFile(path.c_str()), IFSelect_RetDone);
+    reader.TransferRoots();
+    shape = reader.OneShape();
+  } else {
+    IGESControl_Reader reader;
+    ASSERT_EQ(reader.ReadFile(path.c_str()), IFSelect_RetDone);
+    reader.TransferRoots();
+    shape = reader.OneShape();
+  }
+  ExpectNormalsPointOutOfTheSolid(shape, model);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SharedRealData, RealData,
+    ::testing::Values(
+        RealModel{"realdata/occt-deflector-iges/occ22470_DEFLETTORE.igs", OcctFormat::kIges, 18, true},
+        RealModel{"realdata/asi-turbine-blade-iges/blade.igs", OcctFormat::kIges, 9, false},
+        RealModel{"realdata/nist-ctc02-step/nist_ctc_02_asme1_rc.stp", OcctFormat::kStep, 664, true},
+        RealModel{"realdata/occt-linkrods-step/linkrods.step", OcctFormat::kStep, 37, true}),
+    [](const auto& info) {
+      const std::string p = info.param.path;
+      return std::string(p.find("deflector") != std::string::npos ? "Deflector"
+                         : p.find("blade") != std::string::npos   ? "Blade"
+                         : p.find("nist") != std::string::npos    ? "NistCtc02"
+                                                                  : "Linkrods");
+    });
+
+}  // namespace
+}  // namespace cadinspect
