@@ -38,6 +38,8 @@ add_subdirectory(inspect)
 add_subdirectory(reports)
 add_subdirectory(gui)
 add_subdirectory(app)
+# Fixture generators (make_demo_part).
+add_subdirectory(tools)
 
 if(CADINSPECT_BUILD_TESTS)
   enable_testing()

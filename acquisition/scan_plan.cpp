@@ -1,0 +1,167 @@
+#include "acquisition/scan_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace cadinspect {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+// Slab test; the normal is that of the slab the ray enters last.
+bool IntersectBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                  double t_min, double t_max, double* t, Eigen::Vector3d* normal) {
+  double enter = -std::numeric_limits<double>::infinity();
+  double exit = std::numeric_limits<double>::infinity();
+  int enter_axis = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (o[k] < box.min()[k] || o[k] > box.max()[k]) return false;
+      continue;
+    }
+    double a = (box.min()[k] - o[k]) / d[k];
+    double b = (box.max()[k] - o[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    if (a > enter) {
+      enter = a;
+      enter_axis = k;
+    }
+    exit = std::min(exit, b);
+  }
+  // A ray starting inside the box (enter <= t_min) does not hit its outside.
+  if (enter_axis < 0 || enter > exit || enter <= t_min || enter >= t_max) return false;
+  *t = enter;
+  *normal = Eigen::Vector3d::Zero();
+  (*normal)[enter_axis] = d[enter_axis] > 0 ? -1.0 : 1.0;
+  return true;
+}
+
+}  // namespace
+
+bool Fixture::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max,
+                        double* t, Eigen::Vector3d* normal) const {
+  bool found = false;
+  double best = t_max;
+  if (table && d.z() < 0.0 && o.z() > table_z_mm) {
+    const double tt = (table_z_mm - o.z()) / d.z();
+    if (tt > t_min && tt < best) {
+      best = tt;
+      *normal = Eigen::Vector3d::UnitZ();
+      found = true;
+    }
+  }
+  for (const Eigen::AlignedBox3d& box : clamps) {
+    double tt = 0.0;
+    Eigen::Vector3d n;
+    if (IntersectBox(box, o, d, t_min, best, &tt, &n)) {
+      best = tt;
+      *normal = n;
+      found = true;
+    }
+  }
+  if (found) *t = best;
+  return found;
+}
+
+int ScanPlan::num_passes() const {
+  int n = 0;
+  for (const ViewPlan& v : views) n += static_cast<int>(v.pass_offsets_mm.size());
+  return n;
+}
+
+Eigen::Vector3d ScanPlan::LaserOrigin(const ProfileJob& job) const {
+  const ViewPlan& v = views[static_cast<size_t>(job.view)];
+  const double s = v.scan_start_mm + job.profile * v.profile_step_mm;
+  const double p = v.pass_offsets_mm[static_cast<size_t>(job.pass)];
+  return s * v.scan_dir + p * v.profile_dir + v.sensor_z_mm * Eigen::Vector3d::UnitZ();
+}
+
+Eigen::Vector3d ScanPlan::Detector(const ProfileJob& job, const Eigen::Vector3d& laser_origin) const {
+  return laser_origin + baseline_mm * views[static_cast<size_t>(job.view)].profile_dir;
+}
+
+Eigen::Vector3d ScanPlan::RayDirection(const ProfileJob& job, int sample) const {
+  const ViewPlan& v = views[static_cast<size_t>(job.view)];
+  const double f = points_per_profile > 1 ? static_cast<double>(sample) / (points_per_profile - 1) : 0.5;
+  const double angle = -half_fov_rad + 2.0 * half_fov_rad * f;
+  return (std::sin(angle) * v.profile_dir - std::cos(angle) * Eigen::Vector3d::UnitZ()).normalized();
+}
+
+ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad) {
+  ScanPlan plan;
+  plan.points_per_profile = sensor.points_per_profile;
+  plan.half_fov_rad = 0.5 * sensor.field_of_view_deg * kDegToRad;
+  plan.baseline_mm = sensor.baseline_mm;
+
+  // The part's vertices in the scan frame (view 0): footprint centre and lowest point.
+  std::vector<Eigen::Vector3d> in_scan;
+  in_scan.reserve(mesh.vertices.size());
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    in_scan.push_back(scan_from_cad * v);
+    box.extend(in_scan.back());
+  }
+  if (in_scan.empty()) return plan;
+  const Eigen::Vector3d centre(box.center().x(), box.center().y(), box.min().z());
+
+  plan.fixture.table = sensor.table;
+  plan.fixture.table_z_mm = box.min().z();
+  for (const ClampBox& c : sensor.clamps) {
+    const Eigen::Vector3d lo(centre.x() + c.center_mm.x() - 0.5 * c.size_mm.x(),
+                             centre.y() + c.center_mm.y() - 0.5 * c.size_mm.y(), box.min().z());
+    plan.fixture.clamps.emplace_back(lo, lo + c.size_mm);
+  }
+
+  const double a = sensor.scan_direction_deg * kDegToRad;
+  const Eigen::Vector3d scan_dir(-std::sin(a), std::cos(a), 0.0);
+  const Eigen::Vector3d profile_dir(std::cos(a), std::sin(a), 0.0);  // scan_dir turned by -90 deg
+  const double swath_mm = 2.0 * sensor.standoff_mm * std::tan(plan.half_fov_rad);
+  const double pass_spacing_mm = swath_mm * (1.0 - sensor.pass_overlap);
+
+  for (size_t k = 0; k < sensor.views.size(); ++k) {
+    const RotaryView& view = sensor.views[k];
+    // The table turns about its vertical axis through the footprint centre, then tilts about
+    // the machine x axis through the same point.
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(view.tilt_deg * kDegToRad, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(view.rotation_deg * kDegToRad, Eigen::Vector3d::UnitZ()))
+                                  .toRotationMatrix();
+    const RigidTransform machine_from_scan(r, centre - r * centre);
+    ViewPlan vp;
+    vp.scan_from_machine = machine_from_scan.Inverse();
+    vp.cad_from_machine = scan_from_cad.Inverse() * vp.scan_from_machine;
+    vp.scan_dir = scan_dir;
+    vp.profile_dir = profile_dir;
+    double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo;
+    double p_lo = s_lo, p_hi = -s_lo, z_lo = s_lo, z_hi = -s_lo;
+    for (const Eigen::Vector3d& v : in_scan) {
+      const Eigen::Vector3d m = machine_from_scan * v;
+      s_lo = std::min(s_lo, m.dot(scan_dir));
+      s_hi = std::max(s_hi, m.dot(scan_dir));
+      p_lo = std::min(p_lo, m.dot(profile_dir));
+      p_hi = std::max(p_hi, m.dot(profile_dir));
+      z_lo = std::min(z_lo, m.z());
+      z_hi = std::max(z_hi, m.z());
+    }
+    s_lo -= sensor.scan_margin_mm;
+    s_hi += sensor.scan_margin_mm;
+    p_lo -= sensor.scan_margin_mm;
+    p_hi += sensor.scan_margin_mm;
+    vp.sensor_z_mm = 0.5 * (z_lo + z_hi) + sensor.standoff_mm;
+    vp.scan_start_mm = s_lo;
+    vp.profile_step_mm = sensor.profile_step_mm;
+    vp.num_profiles = static_cast<int>(std::floor((s_hi - s_lo) / sensor.profile_step_mm)) + 1;
+    const double width = p_hi - p_lo;
+    const int passes = width <= swath_mm ? 1 : static_cast<int>(std::ceil((width - swath_mm) / pass_spacing_mm)) + 1;
+    const double mid = 0.5 * (p_lo + p_hi);
+    for (int i = 0; i < passes; ++i) vp.pass_offsets_mm.push_back(mid + (i - 0.5 * (passes - 1)) * pass_spacing_mm);
+    for (int i = 0; i < passes; ++i) {
+      for (int j = 0; j < vp.num_profiles; ++j) plan.jobs.push_back({static_cast<int>(k), i, j});
+    }
+    plan.views.push_back(vp);
+  }
+  return plan;
+}
+
+}  // namespace cadinspect

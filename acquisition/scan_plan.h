@@ -1,0 +1,74 @@
+#pragma once
+// The geometry of a simulated scan: rotary-table views, gantry passes and profiles, the laser
+// rays of a profile, the detector position, and the fixture (table plane, clamp boxes). No
+// physics here: simulator.cpp casts the rays. Frames as in sensor_options.h.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "acquisition/sensor_options.h"
+#include "cad/mesh.h"
+#include "common/rigid_transform.h"
+
+namespace cadinspect {
+
+// Table plane and clamp boxes, in the scan frame (they ride on the rotary table with the part).
+struct Fixture {
+  bool table = false;
+  double table_z_mm = 0.0;                  // the table's top face is z = table_z_mm, normal +z
+  std::vector<Eigen::AlignedBox3d> clamps;  // axis-aligned in the scan frame
+
+  // First hit of origin + t * direction (unit) with t in (t_min, t_max): t and the outward
+  // unit normal there. False when nothing is hit.
+  bool Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
+                 double t_max, double* t, Eigen::Vector3d* normal) const;
+  bool empty() const { return !table && clamps.empty(); }
+};
+
+// One rotary-table orientation and its gantry passes, in that view's machine frame.
+struct ViewPlan {
+  RigidTransform scan_from_machine;  // inverse rotary-table motion: maps view points to the scan frame
+  RigidTransform cad_from_machine;
+  Eigen::Vector3d scan_dir = Eigen::Vector3d::UnitY();     // machine frame, unit
+  Eigen::Vector3d profile_dir = Eigen::Vector3d::UnitX();  // machine frame, unit
+  double sensor_z_mm = 0.0;    // height of the laser origin
+  double scan_start_mm = 0.0;  // scan-direction coordinate of profile 0
+  double profile_step_mm = 0.0;
+  int num_profiles = 0;        // per pass
+  std::vector<double> pass_offsets_mm;  // profile-direction coordinate of each pass
+};
+
+// A profile to shoot: its view, pass and index along the pass.
+struct ProfileJob {
+  int view = 0;
+  int pass = 0;
+  int profile = 0;
+};
+
+struct ScanPlan {
+  std::vector<ViewPlan> views;
+  std::vector<ProfileJob> jobs;  // every profile of every pass of every view, in scan order
+  Fixture fixture;
+  int points_per_profile = 0;
+  double half_fov_rad = 0.0;
+  double baseline_mm = 0.0;
+
+  int num_passes() const;
+  // Laser origin of a profile, machine frame of its view.
+  Eigen::Vector3d LaserOrigin(const ProfileJob& job) const;
+  // Detector position for a laser origin (machine frame).
+  Eigen::Vector3d Detector(const ProfileJob& job, const Eigen::Vector3d& laser_origin) const;
+  // Unit direction of ray `sample` (0 .. points_per_profile - 1) of a profile, machine frame.
+  Eigen::Vector3d RayDirection(const ProfileJob& job, int sample) const;
+};
+
+// Lays out the scan of a part whose tessellation is mesh (CAD frame) placed at scan_from_cad:
+// for each view, the part's footprint (plus scan_margin_mm) is covered by passes along the
+// scan direction, the sensor height puts the stand-off at the part's mid-height, and the
+// fixture is placed under the part's lowest point of view 0 with the clamps around the
+// footprint centre.
+ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad);
+
+}  // namespace cadinspect

@@ -1,0 +1,115 @@
+#pragma once
+// The simulated laser profile sensor, its gantry motion, rotary-table views, error model and
+// fixture (seed paper 002 §3: synchronised scanning, profile sensor moved by a CMM gantry;
+// error sources of 003 and 000 §1.2). Loadable from YAML (sensor.yaml).
+//
+// Frames. The machine (gantry) frame has z up; the sensor looks down along -z and its laser
+// fans in the x-z plane (the profile direction is x), the gantry moves it along the scan
+// direction in the x-y plane. The triangulation baseline lies in the profile plane (as in the
+// synchronised-scanning geometry of paper 002 Fig. 1): the detector sits at the laser origin
+// + baseline_mm * profile direction. The scan frame is the machine frame of view 0: points of
+// every rotary-table view are mapped back into it with the (known) table angle.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "common/status.h"
+
+namespace cadinspect {
+
+// One orientation of the rotary (tilting) table that carries the part and its fixture.
+struct RotaryView {
+  double rotation_deg = 0.0;  // about the table's vertical axis through the part centre, degrees
+  double tilt_deg = 0.0;      // then about the machine x axis through the part centre, degrees, |tilt| <= 60
+};
+
+// An axis-aligned clamp box standing on the table, placed in the table frame relative to the
+// part's footprint centre (x, y in mm); it casts clutter points and shadows.
+struct ClampBox {
+  Eigen::Vector2d center_mm = Eigen::Vector2d::Zero();     // x, y of the box centre on the table, mm
+  Eigen::Vector3d size_mm = Eigen::Vector3d(10, 10, 10);   // extent along x, y, z, mm, each > 0
+};
+
+struct SensorOptions {
+  // --- optics ---
+  // Laser samples per profile (rays of one fan), >= 2.
+  int points_per_profile = 400;
+  // Full fan angle of the profile in the x-z plane, degrees, in (0, 120].
+  double field_of_view_deg = 30.0;
+  // Range (distance along the ray) at the middle of the depth of field, mm, > 0.
+  double standoff_mm = 150.0;
+  // Measured ranges lie in standoff_mm +- depth_of_field_mm / 2, mm, in (0, 2 * standoff_mm).
+  double depth_of_field_mm = 80.0;
+  // Laser-to-detector distance along the profile direction, mm, >= 0 (0: no triangulation
+  // occlusion).
+  double baseline_mm = 40.0;
+
+  // --- gantry motion ---
+  // Scan direction in the machine x-y plane: angle from +y, counter-clockwise seen from +z,
+  // degrees, in [-360, 360]. The profile direction is the scan direction turned by -90 deg.
+  double scan_direction_deg = 0.0;
+  // Distance between successive profiles along the scan direction, mm, > 0.
+  double profile_step_mm = 0.5;
+  // Fraction of the swath width (at stand-off) shared by neighbouring passes, in [0, 0.9].
+  double pass_overlap = 0.2;
+  // Extra scanned border around the part's footprint, mm, >= 0.
+  double scan_margin_mm = 5.0;
+  // Rotary-table orientations; every view is a full set of passes. At least one.
+  std::vector<RotaryView> views = {RotaryView{}};
+
+  // --- error model ---
+  // Range noise sigma along the ray at range standoff_mm and normal incidence, mm, >= 0
+  // (0.025 mm: the paper's sensor class). Grows as (range / standoff)^2 (triangulation) and as
+  // cos(incidence)^-noise_incidence_exponent.
+  double range_sigma_mm = 0.025;
+  // Exponent of the incidence growth of sigma, >= 0. With 1 the noise measured along the
+  // surface normal is independent of the incidence angle.
+  double noise_incidence_exponent = 1.0;
+  // Rays meeting a surface at more than this angle from its normal return nothing, degrees,
+  // in (0, 90].
+  double max_incidence_deg = 75.0;
+  // Probability that a valid return is lost anyway (dark or specular spot), in [0, 1).
+  double dropout_probability = 0.0;
+  // Total fraction of spurious points (speckle spikes, multipath, fixture clutter) among all
+  // points written, in [0, 0.8] (0: fixture returns are all thinned away).
+  double outlier_fraction = 0.0;
+  // At most this share of the outliers are fixture returns (table, clamps); fixture returns
+  // beyond it are thinned and speckle/multipath make up the rest, in [0, 1].
+  double clutter_share = 0.5;
+  // Speckle spikes move the point along the ray by a magnitude uniform in
+  // [speckle_min_mm, speckle_max_mm] and a random sign, mm, 0 < min <= max.
+  double speckle_min_mm = 0.5;
+  double speckle_max_mm = 5.0;
+  // Share of the spurious surface outliers that are multipath where a concave neighbour
+  // makes one possible (the rest are speckle spikes), in [0, 1].
+  double multipath_share = 0.3;
+  // A specular reflection of the spot reaching another part surface within this distance can
+  // produce a multipath point, mm, > 0.
+  double multipath_max_distance_mm = 15.0;
+
+  // --- fixture ---
+  // A table plane under the part (touching its lowest point in view 0) returns clutter.
+  bool table = true;
+  // Clamp boxes standing on the table.
+  std::vector<ClampBox> clamps;
+
+  bool Check(std::string* error) const;
+};
+
+// Range-noise sigma along the ray, mm, at range_mm and cos_incidence (in (0, 1]) for these
+// options: range_sigma_mm * (range_mm / standoff_mm)^2 * cos_incidence^-noise_incidence_exponent.
+double RangeSigmaMm(const SensorOptions& options, double range_mm, double cos_incidence);
+
+// Parses sensor YAML text (all keys optional, defaults above; unknown keys, wrong types and
+// out-of-range values are errors naming the key, the allowed range and the source).
+// Layout: flat keys of SensorOptions plus `views: [{rotation_deg, tilt_deg}]` and
+// `clamps: [{center_mm: [x, y], size_mm: [sx, sy, sz]}]`. kInvalidInput on any error.
+Status ParseSensorOptions(const std::string& yaml_text, const std::string& source_name,
+                          SensorOptions* options);
+// Reads and parses a sensor YAML file (source name = path).
+Status LoadSensorOptions(const std::string& path, SensorOptions* options);
+// YAML text of options that ParseSensorOptions reads back to the same values.
+std::string SensorOptionsToYaml(const SensorOptions& options);
+
+}  // namespace cadinspect
