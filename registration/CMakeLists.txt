@@ -1,2 +1,16 @@
 cadinspect_add_library(NAME registration
-  PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition)
+  SOURCES
+    coarse_alignment.cpp
+    horn_fit.cpp
+    icp.cpp
+    lmeds_icp.cpp
+    point_to_plane.cpp
+    pose_covariance.cpp
+    registration.cpp
+    registration_json.cpp
+    registration_cad.cpp
+    registration_summary.cpp
+    exact_surface.cpp
+    surface_model.cpp
+  PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition nlohmann_json::nlohmann_json
+  PRIVATE_DEPS TBB::tbb)

@@ -1,0 +1,94 @@
+#include "registration/registration_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/atomic_file.h"
+
+namespace cadinspect {
+namespace {
+
+// JSON has no infinity: unobservable uncertainties are written as null.
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+void ToJson(const RegistrationSummary& s, nlohmann::json* out) {
+  nlohmann::json& j = *out;
+  j = nlohmann::json::object();
+  const Eigen::Matrix4d m = s.cad_from_scan.Matrix();
+  nlohmann::json matrix = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    matrix.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  }
+  j["cad_from_scan"] = matrix;
+  j["reliable"] = s.reliable();
+  nlohmann::json flags = nlohmann::json::array();
+  for (RegistrationFlag f : s.flags) flags.push_back(ToString(f));
+  j["flags"] = flags;
+  j["termination"] = ToString(s.termination);
+  j["message"] = s.message;
+  j["inlier_fraction"] = s.inlier_fraction;
+  j["num_inliers"] = s.num_inliers;
+  j["num_points"] = s.num_points;
+  j["num_finite_points"] = s.num_finite_points;
+  j["median_residual_mm"] = s.median_residual_mm;
+  j["rms_residual_mm"] = s.rms_residual_mm;
+  j["robust_scale_mm"] = Number(s.robust_scale_mm);
+  j["lmeds_median_mm"] = Number(s.lmeds_median_mm);
+  j["lmeds_trials"] = s.lmeds_trials;
+  j["outlier_free_sample_probability"] = s.outlier_free_sample_probability;
+  j["outlier_free_trial_probability"] = s.outlier_free_trial_probability;
+  j["iterations"] = s.iterations;
+  j["coarse_alignment_run"] = s.coarse_alignment_run;
+  j["exact_surface"] = s.exact_surface;
+  j["rotation_sigma_deg"] = Number(s.rotation_sigma_deg);
+  j["translation_sigma_mm"] = Number(s.translation_sigma_mm);
+  j["covariance_centre_in_cad"] = {s.covariance_centre_in_cad.x(), s.covariance_centre_in_cad.y(),
+                                   s.covariance_centre_in_cad.z()};
+  nlohmann::json cov = nlohmann::json::array();
+  for (int r = 0; r < 6; ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int c = 0; c < 6; ++c) row.push_back(Number(s.covariance(r, c)));
+    cov.push_back(row);
+  }
+  j["covariance"] = cov;  // x = (omega rad, tau mm) about covariance_centre_in_cad
+  nlohmann::json ev = nlohmann::json::array();
+  for (int k = 0; k < 6; ++k) ev.push_back(s.relative_eigenvalues(k));
+  j["relative_eigenvalues"] = ev;
+  j["scan_extent_mm"] = s.scan_extent_mm;
+  j["cad_extent_mm"] = s.cad_extent_mm;
+}
+
+Status WriteRegistrationJson(const std::string& path, const RegistrationSummary& summary) {
+  nlohmann::json j;
+  ToJson(summary, &j);
+  return WriteFileAtomically(path, j.dump(2) + "\n");
+}
+
+Status ReadRegistrationJson(const std::string& path, RigidTransform* cad_from_scan, bool* reliable) {
+  std::ifstream in(path);
+  if (!in) return Status::InvalidInput(path + ": cannot open");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json& m = j.at("cad_from_scan");
+    if (!m.is_array() || m.size() != 4) return Status::InvalidInput(path + ": cad_from_scan must be 4 rows");
+    Eigen::Matrix4d matrix;
+    for (int r = 0; r < 4; ++r) {
+      if (!m[r].is_array() || m[r].size() != 4) {
+        return Status::InvalidInput(path + ": cad_from_scan row " + std::to_string(r) + " must hold 4 numbers");
+      }
+      for (int c = 0; c < 4; ++c) matrix(r, c) = m[r][c].get<double>();
+    }
+    if (!matrix.allFinite()) return Status::InvalidInput(path + ": cad_from_scan is not finite");
+    *cad_from_scan = RigidTransform::FromMatrix(matrix);
+    if (reliable) *reliable = j.at("reliable").get<bool>();
+  } catch (const std::exception& e) {
+    return Status::InvalidInput(path + ": " + e.what());
+  }
+  return Status::Ok();
+}
+
+}  // namespace cadinspect

@@ -1,0 +1,138 @@
+// RegistrationOptions::Check, the enums' strings and RegistrationSummary's reports.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "registration/registration.h"
+
+namespace cadinspect {
+namespace {
+
+template <typename Enum, size_t N>
+bool Lookup(const char* const (&names)[N], const std::string& text, Enum* value) {
+  for (size_t i = 0; i < N; ++i) {
+    if (text == names[i]) {
+      *value = static_cast<Enum>(i);
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* const kModeNames[] = {"auto", "always", "never"};
+const char* const kTerminationNames[] = {"not_run", "converged", "iteration_limit", "bad_input", "failed", "cancelled"};
+const char* const kFlagNames[] = {"too_few_inliers", "residual_too_high", "unobservable_dof",
+                                  "uncertain_pose", "not_converged", "ambiguous_pose"};
+
+std::string Num(double v, int precision = 4) {
+  if (std::isinf(v)) return "inf";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", precision, v);
+  return buffer;
+}
+
+}  // namespace
+
+const char* ToString(CoarseAlignmentMode mode) { return kModeNames[static_cast<int>(mode)]; }
+bool FromString(const std::string& text, CoarseAlignmentMode* mode) { return Lookup(kModeNames, text, mode); }
+const char* ToString(RegistrationTermination t) { return kTerminationNames[static_cast<int>(t)]; }
+bool FromString(const std::string& text, RegistrationTermination* t) { return Lookup(kTerminationNames, text, t); }
+const char* ToString(RegistrationFlag flag) { return kFlagNames[static_cast<int>(flag)]; }
+bool FromString(const std::string& text, RegistrationFlag* flag) { return Lookup(kFlagNames, text, flag); }
+
+bool RegistrationOptions::Check(std::string* error) const {
+  std::ostringstream m;
+  auto fail = [&](const char* field, double value, const char* rule) {
+    m << "RegistrationOptions::" << field << " = " << value << ", must be " << rule;
+    *error = m.str();
+    return false;
+  };
+  if (sample_size < 6) return fail("sample_size", sample_size, ">= 6");
+  if (num_trials < 1) return fail("num_trials", num_trials, ">= 1");
+  if (!(convergence_tolerance >= 0.0) || !std::isfinite(convergence_tolerance)) {
+    return fail("convergence_tolerance", convergence_tolerance, "finite and >= 0");
+  }
+  if (max_icp_iterations < 1) return fail("max_icp_iterations", max_icp_iterations, ">= 1");
+  if (score_subset_size != 0 && score_subset_size < 100) {
+    return fail("score_subset_size", score_subset_size, "0 (all) or >= 100");
+  }
+  if (!(score_quantile > 0.0 && score_quantile < 1.0)) return fail("score_quantile", score_quantile, "in (0, 1)");
+  if (!(inlier_factor > 0.0) || !std::isfinite(inlier_factor)) return fail("inlier_factor", inlier_factor, "> 0");
+  if (refinement_rounds < 1) return fail("refinement_rounds", refinement_rounds, ">= 1");
+  if (max_refinement_points != 0 && max_refinement_points < 100) {
+    return fail("max_refinement_points", max_refinement_points, "0 (all) or >= 100");
+  }
+  if (coarse_sample_size < 6) return fail("coarse_sample_size", coarse_sample_size, ">= 6");
+  if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) {
+    return fail("min_inlier_fraction", min_inlier_fraction, "in [0, 1]");
+  }
+  if (min_inliers < 7) return fail("min_inliers", min_inliers, ">= 7");
+  if (!(max_rms_residual_mm > 0.0)) return fail("max_rms_residual_mm", max_rms_residual_mm, "> 0");
+  if (!(min_relative_eigenvalue >= 0.0 && min_relative_eigenvalue < 1.0)) {
+    return fail("min_relative_eigenvalue", min_relative_eigenvalue, "in [0, 1)");
+  }
+  if (!(max_rotation_sigma_deg > 0.0)) return fail("max_rotation_sigma_deg", max_rotation_sigma_deg, "> 0");
+  if (!(max_translation_sigma_mm > 0.0)) return fail("max_translation_sigma_mm", max_translation_sigma_mm, "> 0");
+  if (!(max_extent_ratio > 1.0)) return fail("max_extent_ratio", max_extent_ratio, "> 1");
+  return true;
+}
+
+bool RegistrationSummary::reliable() const { return has_pose() && flags.empty(); }
+
+bool RegistrationSummary::HasFlag(RegistrationFlag flag) const {
+  return std::find(flags.begin(), flags.end(), flag) != flags.end();
+}
+
+std::string RegistrationSummary::BriefReport() const {
+  std::ostringstream out;
+  out << "registration: " << ToString(termination);
+  if (has_pose()) {
+    out << ", " << (reliable() ? "reliable" : "UNRELIABLE") << ", inliers " << num_inliers << "/"
+        << num_finite_points << " (" << Num(100.0 * inlier_fraction, 3) << " %), residual median "
+        << Num(median_residual_mm) << " mm RMS " << Num(rms_residual_mm) << " mm, 1-sigma "
+        << Num(rotation_sigma_deg, 2) << " deg / " << Num(translation_sigma_mm, 2) << " mm";
+  }
+  if (!flags.empty()) {
+    out << ", flags:";
+    for (RegistrationFlag f : flags) out << " " << ToString(f);
+  }
+  if (!message.empty()) out << " — " << message;
+  return out.str();
+}
+
+std::string RegistrationSummary::FullReport() const {
+  std::ostringstream out;
+  out << "termination:            " << ToString(termination) << "\n"
+      << "message:                " << message << "\n"
+      << "reliable:               " << (reliable() ? "yes" : "no") << "\n"
+      << "flags:                 ";
+  if (flags.empty()) out << " none";
+  for (RegistrationFlag f : flags) out << " " << ToString(f);
+  const Eigen::Matrix4d m = cad_from_scan.Matrix();
+  out << "\ncad_from_scan:\n";
+  for (int r = 0; r < 4; ++r) {
+    char line[160];
+    std::snprintf(line, sizeof line, "  %14.9f %14.9f %14.9f %14.6f\n", m(r, 0), m(r, 1), m(r, 2), m(r, 3));
+    out << line;
+  }
+  out << "points:                 " << num_points << " (" << num_finite_points << " finite)\n"
+      << "extent scan / CAD:      " << Num(scan_extent_mm) << " mm / " << Num(cad_extent_mm) << " mm\n"
+      << "coarse alignment:       " << (coarse_alignment_run ? "yes, " + std::to_string(coarse_candidates) + " candidates" : std::string("no")) << "\n"
+      << "LMedS trials:           " << lmeds_trials << ", best sqrt(median r^2) " << Num(lmeds_median_mm) << " mm\n"
+      << "outlier-free subsample: " << Num(outlier_free_sample_probability, 3) << " per trial, "
+      << Num(outlier_free_trial_probability, 3) << " over all trials\n"
+      << "final ICP iterations:   " << iterations << (exact_surface ? " (exact NURBS)" : " (tessellation)") << "\n"
+      << "inliers:                " << num_inliers << " (" << Num(100.0 * inlier_fraction, 4) << " %), robust scale s "
+      << Num(robust_scale_mm) << " mm\n"
+      << "residual of inliers:    median " << Num(median_residual_mm) << " mm, RMS " << Num(rms_residual_mm) << " mm\n"
+      << "1-sigma uncertainty:    " << Num(rotation_sigma_deg) << " deg, " << Num(translation_sigma_mm)
+      << " mm at (" << Num(covariance_centre_in_cad.x(), 6) << ", " << Num(covariance_centre_in_cad.y(), 6)
+      << ", " << Num(covariance_centre_in_cad.z(), 6) << ") mm\n"
+      << "relative eigenvalues:  ";
+  for (int k = 0; k < 6; ++k) out << " " << Num(relative_eigenvalues(k), 3);
+  out << "\ntime:                   " << Num(seconds, 3) << " s\n";
+  return out.str();
+}
+
+}  // namespace cadinspect
