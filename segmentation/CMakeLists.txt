@@ -1,2 +1,10 @@
 cadinspect_add_library(NAME segmentation
-  PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition)
+  SOURCES
+    face_candidates.cpp
+    face_coverage.cpp
+    knn_index.cpp
+    labelling.cpp
+    labelling_types.cpp
+    local_surface.cpp
+  PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition
+  PRIVATE_DEPS nanoflann::nanoflann TBB::tbb)

@@ -1,0 +1,139 @@
+#include "segmentation/face_coverage.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace cadinspect {
+namespace {
+
+// Voxel of side cell_mm: face id plus three 21-bit cell coordinates from the mesh's corner.
+struct VoxelKey {
+  int face = 0;
+  uint64_t cell = 0;
+  bool operator<(const VoxelKey& o) const { return face < o.face || (face == o.face && cell < o.cell); }
+  bool operator==(const VoxelKey& o) const { return face == o.face && cell == o.cell; }
+};
+
+constexpr int64_t kCellMask = (int64_t{1} << 21) - 1;
+
+uint64_t Pack(int64_t x, int64_t y, int64_t z) {
+  return (static_cast<uint64_t>(x & kCellMask) << 42) | (static_cast<uint64_t>(y & kCellMask) << 21) |
+         static_cast<uint64_t>(z & kCellMask);
+}
+
+// Sub-triangles per edge so that no sub-triangle edge exceeds cell_mm; capped so that one
+// huge triangle cannot ask for more than 1e6 samples.
+int Subdivisions(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                 double cell_mm) {
+  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+  return static_cast<int>(std::clamp(std::ceil(longest / cell_mm), 1.0, 1000.0));
+}
+
+}  // namespace
+
+FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
+                                 const std::vector<Eigen::Vector3d>& feet,
+                                 const std::vector<int>& face_ids, double cell_mm) {
+  FaceCoverage out;
+  out.area_mm2.assign(static_cast<size_t>(std::max(0, num_faces)), 0.0);
+  out.coverage.assign(out.area_mm2.size(), 0.0);
+  if (num_faces <= 0 || mesh.triangle_face_id.size() != mesh.triangles.size() || !(cell_mm > 0.0)) {
+    return out;
+  }
+  const Eigen::Vector3d corner = mesh.BoundingBox().min() - Eigen::Vector3d::Constant(2.0 * cell_mm);
+  const double inv_cell = 1.0 / cell_mm;
+  auto cell_of = [&](const Eigen::Vector3d& p, int64_t* x, int64_t* y, int64_t* z) {
+    const Eigen::Vector3d c = ((p - corner) * inv_cell).array().floor();
+    *x = static_cast<int64_t>(c.x());
+    *y = static_cast<int64_t>(c.y());
+    *z = static_cast<int64_t>(c.z());
+  };
+
+  // Labelled feet sorted by voxel.
+  struct Entry {
+    VoxelKey key;
+    uint32_t point;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(feet.size());
+  for (size_t i = 0; i < feet.size(); ++i) {
+    if (face_ids[i] < 1 || face_ids[i] > num_faces || !feet[i].allFinite()) continue;
+    int64_t x, y, z;
+    cell_of(feet[i], &x, &y, &z);
+    entries.push_back({{face_ids[i], Pack(x, y, z)}, static_cast<uint32_t>(i)});
+  }
+  tbb::parallel_sort(entries.begin(), entries.end(),
+                     [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  std::vector<VoxelKey> voxels;
+  std::vector<uint32_t> starts;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    if (i == 0 || !(entries[i].key == entries[i - 1].key)) {
+      voxels.push_back(entries[i].key);
+      starts.push_back(static_cast<uint32_t>(i));
+    }
+  }
+  starts.push_back(static_cast<uint32_t>(entries.size()));
+
+  auto covered = [&](int face, const Eigen::Vector3d& s) {
+    int64_t x, y, z;
+    cell_of(s, &x, &y, &z);
+    const double r2 = cell_mm * cell_mm;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const VoxelKey key{face, Pack(x + dx, y + dy, z + dz)};
+          const auto it = std::lower_bound(voxels.begin(), voxels.end(), key);
+          if (it == voxels.end() || !(*it == key)) continue;
+          const size_t v = static_cast<size_t>(it - voxels.begin());
+          for (uint32_t e = starts[v]; e < starts[v + 1]; ++e) {
+            if ((feet[entries[e].point] - s).squaredNorm() <= r2) return true;
+          }
+        }
+      }
+    }
+    return false;
+  };
+
+  std::vector<double> covered_area(out.area_mm2.size(), 0.0);
+  std::vector<double> area(out.area_mm2.size(), 0.0);
+  // Per triangle (parallel), summed per face afterwards in triangle order: deterministic.
+  std::vector<double> tri_area(mesh.triangles.size(), 0.0), tri_covered(mesh.triangles.size(), 0.0);
+  tbb::parallel_for(size_t{0}, mesh.triangles.size(), [&](size_t t) {
+    const int face = mesh.triangle_face_id[t];
+    if (face < 1 || face > num_faces) return;
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    const Eigen::Vector3d a = mesh.vertices[tri(0)], b = mesh.vertices[tri(1)], c = mesh.vertices[tri(2)];
+    const double whole = mesh.TriangleArea(t);
+    tri_area[t] = whole;
+    if (!(whole > 0.0)) return;
+    const int m = Subdivisions(a, b, c, cell_mm);
+    const Eigen::Vector3d du = (b - a) / m, dv = (c - a) / m;
+    const double piece = whole / (static_cast<double>(m) * m);
+    double hit = 0.0;
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; i + j < m; ++j) {
+        const Eigen::Vector3d o = a + i * du + j * dv;
+        if (covered(face, o + (du + dv) / 3.0)) hit += piece;                         // upright
+        if (i + j < m - 1 && covered(face, o + 2.0 * (du + dv) / 3.0)) hit += piece;  // inverted
+      }
+    }
+    tri_covered[t] = hit;
+  });
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const int face = mesh.triangle_face_id[t];
+    if (face < 1 || face > num_faces) continue;
+    area[face - 1] += tri_area[t];
+    covered_area[face - 1] += tri_covered[t];
+  }
+  for (size_t f = 0; f < area.size(); ++f) {
+    out.area_mm2[f] = area[f];
+    out.coverage[f] = area[f] > 0.0 ? std::min(1.0, covered_area[f] / area[f]) : 0.0;
+  }
+  return out;
+}
+
+}  // namespace cadinspect

@@ -1,0 +1,468 @@
+#include "segmentation/local_surface.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "cad/nurbs_surface.h"
+
+namespace cadinspect {
+namespace {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+// A neighbourhood whose second principal variance is below this many sensor variances (a
+// spread across its main axis of less than 4 sigma = 0.1 mm) is a line: one laser profile.
+// Its points lie exactly in the laser sheet (the noise runs along the rays, in the sheet),
+// so their "plane" would be the sheet, not the surface; and at grazing incidence the noise
+// spread within the sheet reaches sigma / cos(75 deg) = 3.9 sigma.
+constexpr double kCollinearVarianceFactor = 16.0;
+// Smallest/largest pivot of the scaled normal equations below this: the quadric terms are not
+// determined (e.g. two parallel scan lines), fall back to a plane.
+constexpr double kMinPivotRatio = 1e-3;
+// Plane bands keep neighbours within band + 0.5 kappa d^2 (d: distance to p): faces curved
+// down to a 10 mm radius keep all their neighbours in a plane's band; on tighter ones the
+// quadric's growth step wins the outer neighbours back.
+constexpr double kHypothesisCurvaturePerMm = 0.1;
+// Neighbours are admitted to a fit within this many sigma (Gaussian noise: 98.8 % of a face's
+// own points, 7 % of a row 4 sigma off), and then kept within inlier_sigmas.
+constexpr double kAdmitSigmas = 2.5;
+// Seed: p's nearest neighbours (p included) whose plane starts the fit.
+constexpr int kSeedNeighbours = 8;
+// Edge path: hypotheses are spanned by pairs among this many nearest neighbours, pairs at
+// less than 20 degrees from each other (seen from p) being too ill-conditioned.
+constexpr int kHypothesisNeighbours = 12;
+constexpr double kMinPairSine = 0.34;
+// A fit keeping fewer than this fraction of the neighbours means a structured contamination
+// (an edge) rather than a few spikes: try the plane hypotheses.
+constexpr double kEdgeSuspectFraction = 0.8;
+
+// One least-squares fit of w = eta(u, v) in the PCA frame of the masked points.
+struct QuadricFit {
+  bool plane_only = false;
+  Eigen::Matrix3d frame;  // columns e1, e2, n0
+  double rho = 1.0;       // scale of (u, v): coefficients are for (u / rho, v / rho)
+  Vector6d a = Vector6d::Zero();
+  // A^T A of the scaled problem (its inverse, the coefficient covariance in noise variances,
+  // is formed only for the final fit).
+  Matrix6d normal = Matrix6d::Zero();
+  int used = 0;
+  double rss = 0.0;
+};
+
+Vector6d Basis(double u, double v) {
+  Vector6d b;
+  b << 1.0, u, v, u * u, u * v, v * v;
+  return b;
+}
+
+// Fits on the points with mask[i]; false when they are coincident or collinear.
+bool FitMasked(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
+               const std::vector<char>& mask, double sigma, QuadricFit* fit) {
+  // One pass for the moments about p (offsets d = q - p of a few mm: the covariance
+  // M / m - c c^T loses ~1e-15 mm^2 to cancellation against a collinearity test at 1e-2 mm^2),
+  // one for the normal equations; the residual sum of squares follows from them.
+  int m = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < q.size(); ++i) {
+    if (!mask[i]) continue;
+    const Eigen::Vector3d d = q[i] - p;
+    sum += d;
+    moment.noalias() += d * d.transpose();
+    ++m;
+  }
+  if (m < 3) return false;
+  const Eigen::Vector3d mean = sum / m;
+  const Eigen::Matrix3d cov = moment / m - mean * mean.transpose();
+  // (1 nm)^2: coincident points.
+  if (!(cov.trace() > 1e-12)) return false;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(cov);
+  const Eigen::Vector3d lambda = eigen.eigenvalues();  // ascending
+  if (!(lambda(1) > kCollinearVarianceFactor * sigma * sigma + 1e-9 * lambda(2))) return false;
+  const Eigen::Vector3d e1 = eigen.eigenvectors().col(2).normalized();
+  const Eigen::Vector3d e2 = eigen.eigenvectors().col(1).normalized();
+  const Eigen::Vector3d n0 = e1.cross(e2).normalized();
+  fit->frame.col(0) = e1;
+  fit->frame.col(1) = e2;
+  fit->frame.col(2) = n0;
+
+  const double spread = e1.dot(moment * e1) + e2.dot(moment * e2);
+  fit->rho = std::sqrt(std::max(0.0, spread) / m);
+  if (!(fit->rho > 1e-9)) return false;
+  const double inv_rho = 1.0 / fit->rho;
+
+  Matrix6d normal = Matrix6d::Zero();
+  Vector6d rhs = Vector6d::Zero();
+  double ww = 0.0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    if (!mask[i]) continue;
+    const Eigen::Vector3d d = q[i] - p;
+    const Vector6d b = Basis(d.dot(e1) * inv_rho, d.dot(e2) * inv_rho);
+    const double w = d.dot(n0);
+    // Fixed-size outer product: inlined and vectorised (rankUpdate goes through Eigen's
+    // generic dynamic-size product kernel, the fit's hot spot).
+    normal.noalias() += b * b.transpose();
+    rhs += b * w;
+    ww += w * w;
+  }
+  fit->used = m;
+  fit->plane_only = true;
+  fit->a.setZero();
+  fit->normal = normal;
+  if (m >= 6) {
+    const Eigen::LDLT<Matrix6d> ldlt(normal);
+    const Vector6d pivots = ldlt.vectorD().cwiseAbs();
+    if (ldlt.info() == Eigen::Success && pivots.minCoeff() > kMinPivotRatio * pivots.maxCoeff()) {
+      fit->a = ldlt.solve(rhs);
+      fit->plane_only = false;
+    }
+  }
+  if (fit->plane_only) {
+    const Eigen::Matrix3d n3 = normal.topLeftCorner<3, 3>();
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(n3);
+    if (ldlt.info() != Eigen::Success) return false;
+    fit->a.head<3>() = ldlt.solve(rhs.head<3>());
+  }
+  // At the least-squares solution rss = w.w - a.(A^T w); w is the offset from the PCA plane
+  // (<~1 mm), so the cancellation error (~1e-15 mm^2) is far below the noise's m sigma^2.
+  fit->rss = std::max(0.0, ww - fit->a.dot(rhs));
+  if (!fit->a.allFinite() || !std::isfinite(fit->rss)) return false;
+  return true;
+}
+
+// Residual of every neighbour (masked or not) from the fit, along the frame's n0.
+void Residuals(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
+               const QuadricFit& fit, std::vector<double>* r) {
+  r->resize(q.size());
+  const double inv_rho = 1.0 / fit.rho;
+  for (size_t i = 0; i < q.size(); ++i) {
+    const Eigen::Vector3d d = q[i] - p;
+    (*r)[i] = d.dot(fit.frame.col(2)) -
+              Basis(d.dot(fit.frame.col(0)) * inv_rho, d.dot(fit.frame.col(1)) * inv_rho).dot(fit.a);
+  }
+}
+
+// Inlier band: inlier_sigmas * max(sensor sigma, 1.4826 MAD of the masked residuals).
+double MadBand(const std::vector<double>& r, const std::vector<char>& mask,
+               const LocalFitOptions& options) {
+  thread_local std::vector<double> abs_r;
+  abs_r.clear();
+  for (size_t i = 0; i < r.size(); ++i) {
+    if (mask[i]) abs_r.push_back(std::abs(r[i]));
+  }
+  double mad_sigma = 0.0;
+  if (!abs_r.empty()) {
+    std::nth_element(abs_r.begin(), abs_r.begin() + abs_r.size() / 2, abs_r.end());
+    mad_sigma = 1.4826 * abs_r[abs_r.size() / 2];
+  }
+  return options.inlier_sigmas * std::max(options.sensor_sigma_mm, mad_sigma);
+}
+
+// Drops the masked neighbours beyond the band (fixed_band > 0, else the MAD band) and refits
+// until the set settles. Only shrinks: letting the quadric win neighbours back would let it
+// bend round an edge, row by row, to take in the other face.
+void Shrink(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
+            const LocalFitOptions& options, double fixed_band, std::vector<char>* mask,
+            QuadricFit* fit) {
+  thread_local std::vector<double> r;
+  thread_local std::vector<char> next;
+  for (int round = 0; round < 3; ++round) {
+    Residuals(p, q, *fit, &r);
+    const double band = fixed_band > 0.0 ? fixed_band : MadBand(r, *mask, options);
+    next = *mask;
+    bool changed = false;
+    for (size_t i = 0; i < q.size(); ++i) {
+      if (next[i] && std::abs(r[i]) > band) {
+        next[i] = 0;
+        changed = true;
+      }
+    }
+    if (!changed) return;
+    QuadricFit refit;
+    if (!FitMasked(p, q, next, options.sensor_sigma_mm, &refit)) return;
+    mask->swap(next);
+    *fit = refit;
+  }
+}
+
+// Neighbours within band (+ 0.5 kappa d^2 for curvature, d the distance to p) of the plane
+// through point `on` with unit normal n.
+void PlaneBand(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
+               const std::vector<char>& finite, const Eigen::Vector3d& on,
+               const Eigen::Vector3d& n, double band, std::vector<char>* mask) {
+  mask->resize(q.size());
+  for (size_t i = 0; i < q.size(); ++i) {
+    (*mask)[i] = finite[i] && std::abs((q[i] - on).dot(n)) <=
+                                  band + 0.5 * kHypothesisCurvaturePerMm * (q[i] - p).squaredNorm();
+  }
+}
+
+// The start of the fit: the plane of p's nearest kSeedNeighbours (PCA through their centroid,
+// so that a spike p does not tilt it), widened to everyone within the band of it. A small
+// seed sits on p's own face unless p is within a seed radius of an edge. False when the seed
+// is a line (one scan line) or degenerate.
+bool SeedMask(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
+              const std::vector<char>& finite, const std::vector<int>& order, double band,
+              double sigma, std::vector<char>* mask) {
+  if (static_cast<int>(order.size()) < kSeedNeighbours) return false;
+  thread_local std::vector<char> seed;
+  seed.assign(q.size(), 0);
+  for (int k = 0; k < kSeedNeighbours; ++k) seed[order[k]] = 1;
+  QuadricFit plane;
+  if (!FitMasked(p, q, seed, sigma, &plane)) return false;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int k = 0; k < kSeedNeighbours; ++k) centroid += q[order[k]];
+  centroid /= kSeedNeighbours;
+  PlaneBand(p, q, finite, centroid, plane.frame.col(2), band, mask);
+  return true;
+}
+
+// Edge-robust alternative: the plane through p with the lowest MSAC cost among planes
+// spanned by pairs of p's nearest neighbours (and the given normal).
+void BestPlaneThroughP(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
+                       const std::vector<char>& finite, const std::vector<int>& order,
+                       const Eigen::Vector3d& fallback_normal, double band,
+                       std::vector<char>* mask) {
+  thread_local std::vector<Eigen::Vector3d> normals, offsets;
+  thread_local std::vector<double> inv_limits;
+  thread_local std::vector<int> near;
+  normals.assign(1, fallback_normal);
+  near.clear();
+  for (int i : order) {
+    if ((q[i] - p).norm() > 1e-9) near.push_back(i);
+    if (static_cast<int>(near.size()) == kHypothesisNeighbours) break;
+  }
+  for (size_t a = 0; a < near.size(); ++a) {
+    for (size_t b = a + 1; b < near.size(); ++b) {
+      const Eigen::Vector3d da = q[near[a]] - p, db = q[near[b]] - p;
+      const Eigen::Vector3d c = da.cross(db);
+      if (c.norm() >= kMinPairSine * da.norm() * db.norm()) normals.push_back(c.normalized());
+    }
+  }
+  // Offsets from p and band limits do not depend on the hypothesis: computed once.
+  offsets.clear();
+  inv_limits.clear();
+  for (size_t i = 0; i < q.size(); ++i) {
+    if (!finite[i]) continue;
+    const Eigen::Vector3d d = q[i] - p;
+    offsets.push_back(d);
+    inv_limits.push_back(1.0 / (band + 0.5 * kHypothesisCurvaturePerMm * d.squaredNorm()));
+  }
+  double best_cost = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best = fallback_normal;
+  for (const Eigen::Vector3d& n : normals) {
+    double cost = 0.0;
+    for (size_t i = 0; i < offsets.size() && cost < best_cost; ++i) {
+      const double t = offsets[i].dot(n) * inv_limits[i];
+      cost += std::min(t * t, 1.0);
+    }
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = n;
+    }
+  }
+  PlaneBand(p, q, finite, p, best, band, mask);
+}
+
+// MSAC cost of a fit over all neighbours: sum of min(max(r^2, sigma^2), band^2). The common
+// measure by which the fits are compared: a fit bent round an edge keeps everyone but pays
+// for its large residuals; a clean fit of one side pays only for the other side; and the
+// sigma^2 floor denies credit for fitting a subset better than the sensor can measure (the
+// points of one laser profile lie exactly in its sheet: a "plane" with zero residuals).
+double Cost(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
+            const std::vector<char>& finite, const QuadricFit& fit, double band, double sigma) {
+  thread_local std::vector<double> r;
+  Residuals(p, q, fit, &r);
+  double cost = 0.0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    if (finite[i]) cost += std::min(std::max(r[i] * r[i], sigma * sigma), band * band);
+  }
+  return cost;
+}
+
+// The residual sum of squares of a fit is chi-square with used - 6 degrees of freedom in
+// sensor variances; far above it (2.5 standard deviations) the fit is not one smooth patch.
+bool Suspect(const QuadricFit& fit, int finite, double sigma) {
+  const double dof = std::max(1, fit.used - 6);
+  return fit.used < kEdgeSuspectFraction * finite ||
+         fit.rss / (sigma * sigma) > dof + 2.5 * std::sqrt(2.0 * dof);
+}
+
+// K and H of the fit at p for coefficients a (scaled problem).
+SurfaceDifferential DifferentialAt(const Eigen::Vector3d& p, const QuadricFit& fit,
+                                   const Vector6d& a) {
+  const double s1 = 1.0 / fit.rho, s2 = s1 * s1;
+  const Eigen::Vector3d e1 = fit.frame.col(0), e2 = fit.frame.col(1), n0 = fit.frame.col(2);
+  // eta(u, v) = p + u e1 + v e2 + h(u, v) n0; at (u0, v0) = (0, 0) (the frame is centred on p):
+  // eta_u = e1 + a10 n0, eta_v = e2 + a01 n0, eta_uu = 2 a20 n0, eta_uv = a11 n0, eta_vv = 2 a02 n0.
+  SurfaceDerivatives d;
+  d.p = p + a(0) * n0;
+  d.su = e1 + a(1) * s1 * n0;
+  d.sv = e2 + a(2) * s1 * n0;
+  d.suu = 2.0 * a(3) * s2 * n0;
+  d.suv = a(4) * s2 * n0;
+  d.svv = 2.0 * a(5) * s2 * n0;
+  return ComputeDifferential(d);
+}
+
+}  // namespace
+
+bool LocalFitOptions::Check(std::string* error) const {
+  std::ostringstream m;
+  if (min_neighbours < 6) {
+    m << "LocalFitOptions::min_neighbours = " << min_neighbours << ", must be >= 6 (a quadric has 6 coefficients)";
+  } else if (!(sensor_sigma_mm > 0.0) || !std::isfinite(sensor_sigma_mm)) {
+    m << "LocalFitOptions::sensor_sigma_mm = " << sensor_sigma_mm << ", must be > 0";
+  } else if (!(inlier_sigmas >= 1.0) || !std::isfinite(inlier_sigmas)) {
+    m << "LocalFitOptions::inlier_sigmas = " << inlier_sigmas << ", must be >= 1";
+  } else if (!(min_inlier_fraction > 0.0 && min_inlier_fraction <= 1.0)) {
+    m << "LocalFitOptions::min_inlier_fraction = " << min_inlier_fraction << ", must be in (0, 1]";
+  } else if (!(max_rms_sigmas >= 1.0) || !std::isfinite(max_rms_sigmas)) {
+    m << "LocalFitOptions::max_rms_sigmas = " << max_rms_sigmas << ", must be >= 1";
+  } else {
+    return true;
+  }
+  if (error) *error = m.str();
+  return false;
+}
+
+const char* ToString(LocalFitStatus status) {
+  switch (status) {
+    case LocalFitStatus::kOk: return "ok";
+    case LocalFitStatus::kTooFewNeighbours: return "too_few_neighbours";
+    case LocalFitStatus::kDegenerate: return "degenerate";
+    case LocalFitStatus::kPlaneOnly: return "plane_only";
+    case LocalFitStatus::kRough: return "rough";
+  }
+  return "unknown";
+}
+
+bool FromString(const std::string& text, LocalFitStatus* status) {
+  for (LocalFitStatus s : {LocalFitStatus::kOk, LocalFitStatus::kTooFewNeighbours,
+                           LocalFitStatus::kDegenerate, LocalFitStatus::kPlaneOnly,
+                           LocalFitStatus::kRough}) {
+    if (text == ToString(s)) {
+      *status = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
+                                     const std::vector<Eigen::Vector3d>& neighbours,
+                                     const LocalFitOptions& options) {
+  LocalSurfaceEstimate out;
+  const std::vector<Eigen::Vector3d>& q = neighbours;
+  if (!p.allFinite()) return out;
+  thread_local std::vector<char> finite, mask, seed_mask, grown, edge_mask;
+  thread_local std::vector<int> order;
+  finite.resize(q.size());
+  order.clear();
+  for (size_t i = 0; i < q.size(); ++i) {
+    finite[i] = q[i].allFinite();
+    if (finite[i]) order.push_back(static_cast<int>(i));
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return (q[a] - p).squaredNorm() < (q[b] - p).squaredNorm();
+  });
+  const int num_finite = static_cast<int>(order.size());
+  const double sigma = options.sensor_sigma_mm;
+  const double band = options.inlier_sigmas * sigma;
+
+  // 1. Plain fit on every neighbour, then shrink: enough unless the result is suspect.
+  QuadricFit fit;
+  mask = finite;
+  if (!FitMasked(p, q, mask, sigma, &fit)) return out;  // kDegenerate, zero normal
+  Shrink(p, q, options, 0.0, &mask, &fit);
+  // Seed and growth admit neighbours within kAdmitSigmas only: the first row of a face across
+  // an edge lies a few sigma off the plane, and once admitted the quadric bends to keep it.
+  const double admit = kAdmitSigmas / options.inlier_sigmas;
+  // 2. Suspect (spikes, an edge): the seeded fit - the plane of p's nearest neighbours, one
+  // growth step with the quadric, then shrink only; kept when it costs less.
+  if (Suspect(fit, num_finite, sigma)) {
+    QuadricFit seeded;
+    if (SeedMask(p, q, finite, order, admit * band, sigma, &seed_mask) &&
+        FitMasked(p, q, seed_mask, sigma, &seeded)) {
+      thread_local std::vector<double> r;
+      Residuals(p, q, seeded, &r);
+      const double grow_band = admit * MadBand(r, seed_mask, options);
+      grown.resize(q.size());
+      for (size_t i = 0; i < q.size(); ++i) grown[i] = finite[i] && std::abs(r[i]) <= grow_band;
+      QuadricFit refit;
+      if (FitMasked(p, q, grown, sigma, &refit)) {
+        seed_mask.swap(grown);
+        seeded = refit;
+      }
+      Shrink(p, q, options, 0.0, &seed_mask, &seeded);
+      if (Cost(p, q, finite, seeded, band, sigma) < Cost(p, q, finite, fit, band, sigma)) {
+        fit = seeded;
+      }
+    }
+  }
+  // 3. Still suspect (the seed straddled an edge): the best plane through p, then shrink with
+  // the sensor's band; kept when it costs less.
+  if (Suspect(fit, num_finite, sigma)) {
+    BestPlaneThroughP(p, q, finite, order, fit.frame.col(2), admit * band, &edge_mask);
+    QuadricFit edge_fit;
+    if (FitMasked(p, q, edge_mask, sigma, &edge_fit)) {
+      Shrink(p, q, options, band, &edge_mask, &edge_fit);
+      if (Cost(p, q, finite, edge_fit, band, sigma) < Cost(p, q, finite, fit, band, sigma)) {
+        fit = edge_fit;
+      }
+    }
+  }
+
+  const SurfaceDifferential diff = DifferentialAt(p, fit, fit.a);
+  out.normal = diff.normal;
+  out.neighbours_used = fit.used;
+  {
+    const double dof = fit.used - (fit.plane_only ? 3 : 6);
+    // chi-square(dof) < 0.1 dof: probability < 1e-5 for dof >= 10 (rms below 0.32 sigma).
+    out.below_noise = dof >= 3 && fit.rss / (sigma * sigma) < 0.1 * dof;
+  }
+  out.fit_rms_mm = std::sqrt(fit.rss / std::max(1, fit.used));
+  out.point_residual_mm = -fit.a(0) * fit.frame.col(2).dot(diff.normal);
+  if (fit.plane_only) {
+    out.status = LocalFitStatus::kPlaneOnly;
+    return out;
+  }
+  out.gaussian_curvature = diff.gaussian_curvature;
+  out.mean_curvature = diff.mean_curvature;
+  // Standard errors by first-order propagation of the coefficient covariance
+  // s^2 (A^T A)^-1, s^2 = max(sensor variance, residual variance).
+  const int dof = std::max(1, fit.used - 6);
+  const double s2 = std::max(options.sensor_sigma_mm * options.sensor_sigma_mm, fit.rss / dof);
+  Eigen::Matrix<double, 2, 6> jacobian = Eigen::Matrix<double, 2, 6>::Zero();
+  for (int j = 1; j < 6; ++j) {
+    const double step = 1e-6 * std::max(1.0, std::abs(fit.a(j)));
+    Vector6d a = fit.a;
+    a(j) += step;
+    const SurfaceDifferential moved = DifferentialAt(p, fit, a);
+    // The normal keeps its side for a tiny step, so K and H keep their reference.
+    const double flip = moved.normal.dot(diff.normal) < 0.0 ? -1.0 : 1.0;
+    jacobian(0, j) = (moved.gaussian_curvature - diff.gaussian_curvature) / step;
+    jacobian(1, j) = (flip * moved.mean_curvature - diff.mean_curvature) / step;
+  }
+  const Eigen::Matrix<double, 6, 2> solved = Eigen::LDLT<Matrix6d>(fit.normal).solve(jacobian.transpose());
+  const Eigen::Matrix2d cov = s2 * jacobian * solved;
+  out.gaussian_curvature_sigma = std::sqrt(std::max(0.0, cov(0, 0)));
+  out.mean_curvature_sigma = std::sqrt(std::max(0.0, cov(1, 1)));
+  if (fit.used < options.min_neighbours || fit.used < options.min_inlier_fraction * num_finite) {
+    out.status = LocalFitStatus::kTooFewNeighbours;
+  } else if (out.fit_rms_mm > options.max_rms_sigmas * sigma) {
+    out.status = LocalFitStatus::kRough;
+  } else {
+    out.status = LocalFitStatus::kOk;
+  }
+  return out;
+}
+
+}  // namespace cadinspect
