@@ -1,3 +1,12 @@
 cadinspect_add_library(NAME inspect
+  SOURCES
+    face_statistics.cpp
+    form_fit.cpp
+    inspection.cpp
+    inspection_files.cpp
+    inspection_result.cpp
+    tolerance_spec.cpp
+    verdict.cpp
   PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition cadinspect::registration
-              cadinspect::segmentation)
+              cadinspect::segmentation
+  PRIVATE_DEPS yaml-cpp TBB::tbb)
