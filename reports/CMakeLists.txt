@@ -1,2 +1,13 @@
 cadinspect_add_library(NAME reports
-  PUBLIC_DEPS cadinspect::inspect)
+  SOURCES
+    colour_scale.cpp
+    histogram.cpp
+    pdf_canvas.cpp
+    pdf_face_pages.cpp
+    pdf_report.cpp
+    pdf_summary_pages.cpp
+    render.cpp
+    report_images.cpp
+    result_files.cpp
+  PUBLIC_DEPS cadinspect::inspect
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs cadinspect_hpdf TBB::tbb nlohmann_json::nlohmann_json)
