@@ -4,11 +4,20 @@ if(NOT CADINSPECT_BUILD_GUI)
   return()
 endif()
 find_package(Qt5 QUIET COMPONENTS Widgets)
-find_package(VTK 9 QUIET COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore InteractionStyle)
+find_package(VTK 9 QUIET COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
+             InteractionStyle GUISupportQt)
 if(NOT Qt5_FOUND OR NOT VTK_FOUND)
   message(STATUS "cadinspect: GUI skipped (Qt5 found: ${Qt5_FOUND}, VTK found: ${VTK_FOUND})")
   return()
 endif()
-set(CADINSPECT_HAVE_GUI ON PARENT_SCOPE)
+message(STATUS "cadinspect: GUI enabled (Qt ${Qt5_VERSION}, VTK ${VTK_VERSION})")
 cadinspect_add_library(NAME gui
-  PUBLIC_DEPS cadinspect::reports)
+  SOURCES
+    legend_widget.cpp
+    main_window.cpp
+    scene.cpp
+    view_state.cpp
+    viewer.cpp
+  PUBLIC_DEPS cadinspect::reports Qt5::Widgets
+  PRIVATE_DEPS ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS cadinspect_gui MODULES ${VTK_LIBRARIES})

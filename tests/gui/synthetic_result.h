@@ -1,0 +1,15 @@
+#pragma once
+// A small inspection result with known deviations, for the viewer's tests: face 1 is a plane
+// patch at z = 0 whose points lie in band, face 2 a patch at x = 30 whose points carry excess
+// material; a few outliers and unlabelled points.
+
+#include "inspect/inspection_result.h"
+
+namespace cadinspect::testing {
+
+// Band of both faces: [-0.1, +0.1] mm. Face 1 deviations cycle over {-0.05, 0, +0.05} mm,
+// face 2 deviations are +0.25 mm (above the band), 40 x 40 points each, spacing 0.5 mm.
+InspectionResult MakeSyntheticResult();
+inline constexpr double kFace2DeviationMm = 0.25;
+
+}  // namespace cadinspect::testing
