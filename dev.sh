@@ -20,7 +20,7 @@ PACKAGES=(
   libhpdf-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   qtbase5-dev libvtk9-dev libvtk9-qt-dev
-  poppler-utils xvfb xauth
+  poppler-utils xvfb xauth fonts-dejavu-core
 )
 
 install_packages() {

@@ -12,6 +12,13 @@ const std::vector<Command>& Commands() {
       {"help", "list the subcommands", RunHelpCommand},
       {"version", "print the version", RunVersionCommand},
       {"info", "describe a CAD model, mesh or scan file", RunInfoCommand},
+      {"deviation", "signed distance of an aligned scan to the exact CAD faces (CSV)", RunDeviationCommand},
+      {"simulate", "simulate a laser scan of a CAD model, with ground truth", RunSimulateCommand},
+      {"register", "register a scan to its CAD model (robust LMedS-ICP), write pose.json", RunRegisterCommand},
+      {"inspect", "inspect a scan against its CAD and tolerances: PASS/REWORK/FAIL/INCONCLUSIVE", RunInspectCommand},
+      {"segment", "label every scan point with its CAD face, write labels.csv", RunSegmentCommand},
+      {"report", "re-render the PDF conformance report of a result directory", RunReportCommand},
+      {"view", "interactive viewer of a result (or of raw inputs, inspected on the fly)", RunViewCommand},
   };
   return kCommands;
 }

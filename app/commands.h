@@ -24,5 +24,12 @@ int RunCadinspect(int argc, char** argv);
 int RunHelpCommand(const std::vector<std::string>& args);
 int RunVersionCommand(const std::vector<std::string>& args);
 int RunInfoCommand(const std::vector<std::string>& args);
+int RunDeviationCommand(const std::vector<std::string>& args);
+int RunSimulateCommand(const std::vector<std::string>& args);
+int RunInspectCommand(const std::vector<std::string>& args);
+int RunRegisterCommand(const std::vector<std::string>& args);
+int RunSegmentCommand(const std::vector<std::string>& args);
+int RunReportCommand(const std::vector<std::string>& args);
+int RunViewCommand(const std::vector<std::string>& args);
 
 }  // namespace cadinspect

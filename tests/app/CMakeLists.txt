@@ -1,1 +1,10 @@
 cadinspect_add_test(app commands_test SOURCES commands_test.cpp DEPS cadinspect::app)
+cadinspect_add_test(app info_command_test SOURCES info_command_test.cpp DEPS cadinspect::acquisition nlohmann_json::nlohmann_json)
+cadinspect_add_test(app deviation_command_test
+  SOURCES deviation_command_test.cpp ${PROJECT_SOURCE_DIR}/tests/cad/occt_test_shapes.cpp
+  DEPS cadinspect::cad cadinspect_occt)
+cadinspect_add_test(app simulate_command_test SOURCES simulate_command_test.cpp DEPS cadinspect::acquisition cadinspect::cad)
+cadinspect_add_test(app info_command_cad_test
+  SOURCES info_command_cad_test.cpp ${PROJECT_SOURCE_DIR}/tests/cad/occt_test_shapes.cpp
+  DEPS cadinspect::cad cadinspect_occt nlohmann_json::nlohmann_json)
+cadinspect_add_test(app inspect_command_test SOURCES inspect_command_test.cpp DEPS nlohmann_json::nlohmann_json)

@@ -1,0 +1,122 @@
+// `cadinspect register`: LMedS-ICP registration of a scan to its CAD model (issue 5).
+//
+// Writes pose.json (registration/registration_json.h) and optionally the scan moved into the
+// CAD frame with per-point "inlier" and "residual_mm" properties. Exit 0 for a reliable pose,
+// 30 when a pose was found but is flagged unreliable (a later verdict would be INCONCLUSIVE),
+// 3 for unusable input (no pose, nothing written), 2 for usage, 4 internal/cancelled.
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <iostream>
+
+#include "acquisition/scan_io.h"
+#include "app/command_line.h"
+#include "app/commands.h"
+#include "cad/cad_reader.h"
+#include "cad/closest_point.h"
+#include "cad/projection.h"
+#include "registration/registration.h"
+#include "registration/registration_json.h"
+
+namespace cadinspect {
+namespace {
+
+constexpr const char* kName = "register";
+
+int Fail(const Status& status) {
+  PrintError(kName, status.message());
+  return ExitCodeFor(status);
+}
+
+// The scan moved into the CAD frame, with the inlier mask and |distance| to the CAD.
+Scan AlignedScan(const Scan& scan, const RegistrationSummary& s, const CadProjector& projector) {
+  Scan out = scan;
+  out.normals.clear();
+  out.sensor_origins.clear();
+  for (auto& p : out.points) p = s.cad_from_scan * p;
+  for (auto& n : scan.normals) out.normals.push_back(s.cad_from_scan.Rotate(n));
+  std::vector<SurfaceProjection> proj;
+  projector.ProjectBatch(out.points, std::numeric_limits<double>::infinity(), &proj);
+  std::vector<double>& inlier = out.extra["inlier"];
+  std::vector<double>& residual = out.extra["residual_mm"];
+  for (size_t i = 0; i < out.points.size(); ++i) {
+    inlier.push_back(i < s.inlier_mask.size() ? s.inlier_mask[i] : 0);
+    residual.push_back(proj[i].found() ? proj[i].signed_distance_mm : std::nan(""));
+  }
+  return out;
+}
+
+}  // namespace
+
+int RunRegisterCommand(const std::vector<std::string>& args) {
+  CLI::App app("Register a scan to its CAD model (robust LMedS-ICP, paper §4); writes pose.json. "
+               "Exit 0 reliable pose, 30 pose flagged unreliable, 3 unusable input", kName);
+  std::string cad_path, scan_path, out_path, aligned_path, units_text = "mm", initial_path, coarse_text = "auto";
+  bool verbose = false, no_exact = false;
+  RegistrationOptions options;
+  app.add_option("--cad", cad_path, "CAD model (IGES, STEP, STL, PLY, OBJ)")->required();
+  app.add_option("--scan", scan_path, "scan (PLY, PCD, XYZ/ASC/CSV)")->required();
+  app.add_option("--out", out_path, "pose JSON to write")->required();
+  app.add_option("--aligned", aligned_path, "also write the scan in the CAD frame (.ply, .pcd, .xyz) with inlier and residual_mm");
+  app.add_option("--units", units_text, "unit of the scan file's coordinates: mm, cm, m, in");
+  app.add_option("--initial-pose", initial_path, "start from cad_from_scan of this pose JSON");
+  app.add_option("--coarse", coarse_text, "coarse alignment from any pose: auto, always, never");
+  app.add_option("--seed", options.seed, "seed of every random choice");
+  app.add_option("--sample-size", options.sample_size, "N_S, points per LMedS subsample");
+  app.add_option("--trials", options.num_trials, "N_T, LMedS subsamples");
+  app.add_option("--tau", options.convergence_tolerance, "ICP stopping tolerance tau (d_{k-1} - d_k < tau sigma^2)");
+  app.add_option("--inlier-factor", options.inlier_factor, "inliers: distance <= factor * robust scale s");
+  app.add_option("--max-rms", options.max_rms_residual_mm, "inlier RMS above this (mm) flags residual_too_high");
+  app.add_flag("--no-exact", no_exact, "refine on the tessellation instead of the exact NURBS");
+  app.add_flag("-v,--verbose", verbose, "print the full registration report");
+  int exit_code = 0;
+  if (!ParseCommandLine(app, args, &exit_code)) return exit_code;
+
+  LengthUnit units;
+  if (!FromString(units_text, &units)) return Fail(Status::InvalidArgument("--units " + units_text + ": must be mm, cm, m or in"));
+  if (!FromString(coarse_text, &options.coarse_alignment)) {
+    return Fail(Status::InvalidArgument("--coarse " + coarse_text + ": must be auto, always or never"));
+  }
+  options.use_exact_surface = !no_exact;
+  std::string error;
+  if (!options.Check(&error)) return Fail(Status::InvalidArgument(error));
+  ScanFormat aligned_format = ScanFormat::kPlyBinary;
+  if (!aligned_path.empty() && !ScanFormatFromPath(aligned_path, &aligned_format)) {
+    return Fail(Status::InvalidArgument("--aligned " + aligned_path + ": extension must be .ply, .pcd, .xyz, .asc, .csv or .txt"));
+  }
+  RigidTransform initial;
+  if (!initial_path.empty()) {
+    if (Status st = ReadRegistrationJson(initial_path, &initial); !st.ok()) return Fail(st);
+  }
+
+  TerminalProgress progress;
+  CadModel model;
+  CadReadSummary read_summary;
+  if (Status st = ReadCadModel(cad_path, CadReadOptions(), &model, &read_summary, &progress); !st.ok()) return Fail(st);
+  Scan scan;
+  ScanReadInfo scan_info;
+  ScanReadOptions scan_options;
+  scan_options.units = units;
+  if (Status st = ReadScan(scan_path, scan_options, &scan, &scan_info); !st.ok()) return Fail(st);
+  Status status;
+  const auto projector = CadProjector::Build(model, ProjectionOptions{}, &status);
+  if (!projector) return Fail(status);
+
+  const RegistrationSummary summary =
+      RunRegistration(options, model, projector->index(), projector.get(), scan, &progress, initial);
+  std::cout << (verbose ? summary.FullReport() : summary.BriefReport() + "\n");
+  switch (summary.termination) {
+    case RegistrationTermination::kBadInput: return Fail(Status::InvalidInput(scan_path + ": " + summary.message));
+    case RegistrationTermination::kCancelled: return Fail(Status::Cancelled(summary.message));
+    default: break;
+  }
+  if (!aligned_path.empty() && summary.has_pose()) {
+    if (Status st = WriteScan(aligned_path, AlignedScan(scan, summary, *projector), aligned_format); !st.ok()) return Fail(st);
+  }
+  if (Status st = WriteRegistrationJson(out_path, summary); !st.ok()) return Fail(st);
+  std::cout << "wrote " << out_path << (aligned_path.empty() || !summary.has_pose() ? "" : ", " + aligned_path) << "\n";
+  return summary.reliable() ? 0 : 30;
+}
+
+}  // namespace cadinspect

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# End-to-end `cadinspect inspect` (issue 7): ~1 M simulated points (sigma 0.025 mm, no
+# outliers) of the NIST CTC-02 STEP part (664 faces: B-splines, cylinders, planes, cones; from
+# ../shared/realdata), without PDF. Target: <= 5 s wall on 2 cores, peak memory <= 1.5 GB.
+# Prints the wall time and peak RSS (/usr/bin/time -v) and the per-stage times that
+# `cadinspect inspect` logs.
+#   bench/bench_inspection.sh [BUILD_DIR] [WORK_DIR]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+build=$(cd "${1:-$here/../build}" && pwd)
+work=${2:-$(mktemp -d)}
+bin=$build/app/cadinspect
+shared=${CADINSPECT_SHARED_DIR:-$here/../../shared}
+model=$shared/realdata/nist-ctc02-step/nist_ctc_02_asme1_rc.stp
+if [[ ! -f "$model" ]]; then
+  echo "bench_inspection: $model not found (../shared/realdata absent): nothing to run" >&2
+  exit 0
+fi
+mkdir -p "$work"
+cd "$work"
+# One gantry view from 600 mm, a 400-ray fan every 0.45 mm: 1.02 M points on 127 faces.
+cat > sensor.yaml <<'EOF'
+points_per_profile: 400
+field_of_view_deg: 40
+standoff_mm: 600
+depth_of_field_mm: 900
+profile_step_mm: 0.45
+range_sigma_mm: 0.025
+max_incidence_deg: 80
+outlier_fraction: 0
+table: false
+EOF
+cat > tolerances.yaml <<'EOF'
+units: mm
+default: {lower: -0.3, upper: 0.3, min_coverage: 0.0, min_points: 10, required: false}
+EOF
+if [[ ! -f scan.ply ]]; then
+  "$bin" simulate --cad "$model" --sensor sensor.yaml --seed 1 --out scan.ply --truth truth.json >/dev/null
+fi
+set +e
+/usr/bin/time -v "$bin" inspect --cad "$model" --scan scan.ply --tolerances tolerances.yaml --out result \
+  >inspect.out 2>inspect.err
+code=$?
+set -e
+echo "exit code $code ($(grep '^verdict:' inspect.out))"
+grep -E "^\[I\] times:" inspect.err | sed 's/^\[I\] /stages: /'
+grep -E "Elapsed \(wall clock\)|Maximum resident set size|User time|System time|Percent of CPU" inspect.err | sed 's/^\t//'
+echo "points: $(grep -c '' result/points.csv) rows in points.csv; work dir $work"
