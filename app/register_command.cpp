@@ -13,6 +13,7 @@
 #include "acquisition/scan_io.h"
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "inspect/inspection_files.h"
 #include "cad/cad_reader.h"
 #include "cad/closest_point.h"
 #include "cad/projection.h"
@@ -92,16 +93,13 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
 
   TerminalProgress progress;
   CadModel model;
-  CadReadSummary read_summary;
-  if (Status st = ReadCadModel(cad_path, CadReadOptions(), &model, &read_summary, &progress); !st.ok()) return Fail(st);
   Scan scan;
-  ScanReadInfo scan_info;
-  ScanReadOptions scan_options;
-  scan_options.units = units;
-  if (Status st = ReadScan(scan_path, scan_options, &scan, &scan_info); !st.ok()) return Fail(st);
-  Status status;
-  const auto projector = CadProjector::Build(model, ProjectionOptions{}, &status);
-  if (!projector) return Fail(status);
+  std::unique_ptr<CadProjector> projector;
+  if (Status st = ReadModelAndScan(cad_path, CadReadOptions(), scan_path, units, ProjectionOptions{}, &model, &scan, &projector,
+                                   &progress);
+      !st.ok()) {
+    return Fail(st);
+  }
 
   const RegistrationSummary summary =
       RunRegistration(options, model, projector->index(), projector.get(), scan, &progress, initial);

@@ -14,6 +14,7 @@
 #include "acquisition/scan_io.h"
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "inspect/inspection_files.h"
 #include "cad/cad_reader.h"
 #include "cad/projection.h"
 #include "common/atomic_file.h"
@@ -117,16 +118,13 @@ int RunSegmentCommand(const std::vector<std::string>& args) {
 
   TerminalProgress progress;
   CadModel model;
-  CadReadSummary read_summary;
-  if (Status st = ReadCadModel(cad_path, CadReadOptions(), &model, &read_summary, &progress); !st.ok()) return Fail(st);
   Scan scan;
-  ScanReadInfo scan_info;
-  ScanReadOptions scan_options;
-  scan_options.units = units;
-  if (Status st = ReadScan(scan_path, scan_options, &scan, &scan_info); !st.ok()) return Fail(st);
-  Status status;
-  const auto projector = CadProjector::Build(model, o.projection, &status);
-  if (!projector) return Fail(status);
+  std::unique_ptr<CadProjector> projector;
+  if (Status st = ReadModelAndScan(cad_path, CadReadOptions(), scan_path, units, o.projection, &model, &scan, &projector,
+                                   &progress);
+      !st.ok()) {
+    return Fail(st);
+  }
   if (run_registration) {
     const RegistrationSummary reg = RunRegistration(RegistrationOptions(), model, projector->index(),
                                                     projector.get(), scan, &progress);

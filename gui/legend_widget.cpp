@@ -10,6 +10,7 @@ LegendWidget::LegendWidget(QWidget* parent) : QWidget(parent) { setMinimumHeight
 void LegendWidget::SetScale(const ColourScale& scale, const QString& note) {
   scale_ = scale;
   note_ = note;
+  setMinimumHeight(sizeHint().height());
   updateGeometry();
   update();
 }

@@ -113,6 +113,7 @@ void MainWindow::BuildUi() {
   faces_->setHeaderLabels({"Face", "Type", "Verdict", "Points", "Mean", "Min / Max"});
   faces_->setRootIsDecorated(false);
   faces_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  faces_->setMinimumWidth(430);
   connect(faces_, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item, QTreeWidgetItem*) {
     if (item && !syncing_) OnFaceSelected(item->data(0, Qt::UserRole).toInt());
   });
@@ -181,7 +182,7 @@ void MainWindow::BuildUi() {
   face_report_ = new QPlainTextEdit;
   face_report_->setReadOnly(true);
   face_report_->setFont(mono);
-  face_report_->setMinimumHeight(230);
+  face_report_->setMinimumHeight(200);
   layout->addWidget(face_report_);
   point_report_ = new QPlainTextEdit;
   point_report_->setReadOnly(true);

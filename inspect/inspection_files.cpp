@@ -29,6 +29,40 @@ std::string IsoDateUtc(int64_t seconds) {
   return buf;
 }
 
+namespace {
+
+// The CAD model, with the reader's warnings logged.
+Status ReadModel(const std::string& cad_path, const CadReadOptions& cad_options, CadModel* model,
+                 Progress* progress) {
+  CadReadSummary cad_summary;
+  if (Status s = ReadCadModel(cad_path, cad_options, model, &cad_summary, progress); !s.ok()) return s;
+  for (const std::string& w : cad_summary.warnings) CI_LOG(kWarning) << cad_path << ": " << w;
+  return Status::Ok();
+}
+
+// The scan and the projector on an already read model.
+Status ReadScanAndProjector(const std::string& scan_path, LengthUnit scan_units, const ProjectionOptions& projection,
+                            const CadModel& model, Scan* scan, std::unique_ptr<CadProjector>* projector) {
+  ScanReadInfo scan_info;
+  ScanReadOptions scan_options;
+  scan_options.units = scan_units;
+  if (Status s = ReadScan(scan_path, scan_options, scan, &scan_info); !s.ok()) return s;
+  Status status;
+  *projector = CadProjector::Build(model, projection, &status);
+  if (!*projector) return status.ok() ? Status::Internal("cannot build the CAD projector") : status;
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ReadModelAndScan(const std::string& cad_path, const CadReadOptions& cad_options,
+                        const std::string& scan_path, LengthUnit scan_units,
+                        const ProjectionOptions& projection, CadModel* model, Scan* scan,
+                        std::unique_ptr<CadProjector>* projector, Progress* progress) {
+  if (Status s = ReadModel(cad_path, cad_options, model, progress); !s.ok()) return s;
+  return ReadScanAndProjector(scan_path, scan_units, projection, *model, scan, projector);
+}
+
 Status RunInspectionOnFiles(const InspectionFiles& files, const InspectionOptions& options,
                             CadModel* model, InspectionResult* result, InspectionSummary* summary,
                             Progress* progress) {
@@ -40,19 +74,17 @@ Status RunInspectionOnFiles(const InspectionFiles& files, const InspectionOption
   if (Status s = LoadToleranceSpec(files.tolerance_path, &spec); !s.ok()) return s;
   if (!spec.Check(&error)) return Status::InvalidArgument(files.tolerance_path + ": " + error);
   const auto start = std::chrono::steady_clock::now();
-  CadReadSummary cad_summary;
-  if (Status s = ReadCadModel(files.cad_path, files.cad, model, &cad_summary, progress); !s.ok()) return s;
-  for (const std::string& w : cad_summary.warnings) CI_LOG(kWarning) << files.cad_path << ": " << w;
+  if (Status s = ReadModel(files.cad_path, files.cad, model, progress); !s.ok()) return s;
+  // Entries naming faces the model does not have are usage errors (exit 2), found before the
+  // scan is read.
   std::vector<FaceTolerance> per_face;
   if (Status s = spec.Resolve(*model, &per_face); !s.ok()) return s;
   Scan scan;
-  ScanReadInfo scan_info;
-  ScanReadOptions scan_options;
-  scan_options.units = files.scan_units;
-  if (Status s = ReadScan(files.scan_path, scan_options, &scan, &scan_info); !s.ok()) return s;
-  Status status;
-  const auto projector = CadProjector::Build(*model, ProjectionOptions{}, &status);
-  if (!projector) return status.ok() ? Status::Internal("cannot build the CAD projector") : status;
+  std::unique_ptr<CadProjector> projector;
+  if (Status s = ReadScanAndProjector(files.scan_path, files.scan_units, ProjectionOptions{}, *model, &scan, &projector);
+      !s.ok()) {
+    return s;
+  }
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   *summary = RunInspection(options, *model, *projector, scan, spec, result, progress);

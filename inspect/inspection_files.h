@@ -4,10 +4,13 @@
 // viewer, so both read inputs and fill InspectionInputs the same way.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "cad/cad_model.h"
+#include "acquisition/scan.h"
 #include "cad/cad_reader.h"
+#include "cad/projection.h"
 #include "common/progress.h"
 #include "common/status.h"
 #include "common/units.h"
@@ -23,8 +26,15 @@ struct InspectionFiles {
   CadReadOptions cad;
 };
 
-// Reads the inputs and runs RunInspection. The specification is read and checked against
-// the CAD model before the scan is read, so a bad spec runs nothing. A non-ok Status means an
+// The CAD model, the scan and the projector on the model: what every stage from registration
+// on starts from. Warnings of the CAD reader are logged. The first failing input's Status.
+Status ReadModelAndScan(const std::string& cad_path, const CadReadOptions& cad_options,
+                        const std::string& scan_path, LengthUnit scan_units,
+                        const ProjectionOptions& projection, CadModel* model, Scan* scan,
+                        std::unique_ptr<CadProjector>* projector, Progress* progress = nullptr);
+
+// Reads the inputs and runs RunInspection. The specification is read and checked first, and
+// against the CAD model before the scan is read, so a bad spec runs nothing. A non-ok Status means an
 // input could not be used (its code gives the exit class: kInvalidArgument for a bad spec,
 // kInvalidInput for an unreadable file, kCancelled); a pipeline that ran but gave no verdict
 // is kInvalidInput naming the scan. model receives the CAD model, result the inspection with
