@@ -29,6 +29,7 @@ int RunViewCommand(const std::vector<std::string>& args) {
   app.add_option("--tolerances", o.files.tolerance_path, "tolerance specification (YAML/JSON)");
   app.add_option("--screenshot", o.screenshot_path, "render the window once, save it as PNG and exit");
   app.add_flag("--screenshot-view", o.screenshot_view_only, "the screenshot holds only the 3D view, not the whole window");
+  app.add_option("--measure-frames", o.measure_frames, "time N rotations and N interval edits, print, exit");
   app.add_option("--face", o.face, "select this face id (0: whole part)");
   app.add_option("--mode", mode, "colour mode: band (tolerance interval) or threshold")->check(CLI::IsMember({"band", "threshold"}));
   auto* lower_opt = app.add_option("--lower", lower, "displayed interval lower limit, mm (with --upper)");

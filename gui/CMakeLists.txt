@@ -5,7 +5,7 @@ if(NOT CADINSPECT_BUILD_GUI)
 endif()
 find_package(Qt5 QUIET COMPONENTS Widgets)
 find_package(VTK 9 QUIET COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
-             InteractionStyle GUISupportQt)
+             InteractionStyle GUISupportQt RenderingLOD)
 if(NOT Qt5_FOUND OR NOT VTK_FOUND)
   message(STATUS "cadinspect: GUI skipped (Qt5 found: ${Qt5_FOUND}, VTK found: ${VTK_FOUND})")
   return()

@@ -1,6 +1,7 @@
 #include "gui/main_window.h"
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
@@ -24,10 +25,13 @@
 #include <QRadioButton>
 #include <QSlider>
 #include <QSpinBox>
+#include <QTimer>
 #include <QStatusBar>
 #include <QTreeWidget>
 #include <QVBoxLayout>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "common/atomic_file.h"
@@ -105,6 +109,10 @@ void MainWindow::BuildUi() {
   renderer_ = renderer;
   scene_ = std::make_unique<Scene>(renderer_);
   setCentralWidget(vtk_widget_);
+  still_render_ = new QTimer(this);
+  still_render_->setSingleShot(true);
+  still_render_->setInterval(300);
+  connect(still_render_, &QTimer::timeout, this, [this] { Render(); });
   vtk_widget_->installEventFilter(new ClickFilter(vtk_widget_, [this](int x, int y, bool dbl) { OnClick(x, y, dbl); }));
 
   // Left: faces.
@@ -325,7 +333,7 @@ void MainWindow::Apply(ViewSettings settings) {
   }
   scene_->Update(*state_);
   RefreshPanels();
-  Render();
+  RenderInteractive();
 }
 
 void MainWindow::ApplySettings(int face, const ViewSettings& settings, bool set_interval, StandardView view) {
@@ -399,7 +407,53 @@ void MainWindow::RefreshPanels() {
   }
 }
 
-void MainWindow::Render() { render_window_->Render(); }
+namespace {
+// Frames per second VTK aims at while the user interacts, and at rest.
+constexpr double kInteractiveRate = 15.0;
+constexpr double kStillRate = 0.0001;
+}  // namespace
+
+void MainWindow::Render() {
+  render_window_->SetDesiredUpdateRate(kStillRate);
+  render_window_->Render();
+}
+
+void MainWindow::RenderInteractive() {
+  render_window_->SetDesiredUpdateRate(kInteractiveRate);
+  render_window_->Render();
+  still_render_->start();
+}
+
+std::string MainWindow::MeasureInteraction(int frames) {
+  using Clock = std::chrono::steady_clock;
+  const auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
+  Render();
+  // A few frames first: the LOD actor picks its level from measured render times.
+  for (int i = 0; i < 3; ++i) RenderInteractive();
+  const auto t0 = Clock::now();
+  for (int i = 0; i < frames; ++i) {
+    renderer_->GetActiveCamera()->Azimuth(360.0 / frames);
+    RenderInteractive();  // what the interactor does while the mouse drags
+  }
+  const auto t1 = Clock::now();
+  ViewSettings s = state_->settings();
+  s.use_face_bands = false;
+  const double lower = s.lower_mm, upper = s.upper_mm;
+  for (int i = 0; i < frames; ++i) {
+    s.lower_mm = lower * (i % 2 ? 1.0 : 0.5);
+    s.upper_mm = upper * (i % 2 ? 1.0 : 0.5);
+    Apply(s);  // recolour, panels (counts, histogram, report) and render
+  }
+  const auto t2 = Clock::now();
+  Render();
+  const auto t3 = Clock::now();
+  char buf[320];
+  std::snprintf(buf, sizeof(buf),
+                "%zu points shown: rotate %.1f ms/frame, interval edit (recolour + panels + interactive render) %.1f ms, "
+                "full-resolution still frame %.1f ms",
+                state_->counts().shown, ms(t1 - t0) / frames, ms(t2 - t1) / frames, ms(t3 - t2));
+  return buf;
+}
 
 bool MainWindow::SaveScreenshot(const QString& path, bool view_only) {
   Render();

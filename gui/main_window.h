@@ -38,8 +38,14 @@ class MainWindow : public QMainWindow {
   void ApplySettings(int face, const ViewSettings& settings, bool set_interval, StandardView view);
   // Renders now and saves the whole window (or only the 3D view) as PNG, atomically.
   bool SaveScreenshot(const QString& path, bool view_only = false);
-  // Renders the 3D view now.
+  // Renders the 3D view now at full resolution.
   void Render();
+  // Renders now at the interactive rate (the point cloud's LOD) and at full resolution once
+  // the controls have been still for a moment.
+  void RenderInteractive();
+  // Times `frames` rotations of the camera (one render each) and `frames` edits of the
+  // tolerance interval (recolour + render): the interaction figures of bench/README.md.
+  std::string MeasureInteraction(int frames);
   ViewState* state() { return state_.get(); }
 
  private:
@@ -58,6 +64,7 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<ViewState> state_;
   std::unique_ptr<Scene> scene_;
   bool syncing_ = false;
+  class QTimer* still_render_ = nullptr;
 
   QVTKOpenGLNativeWidget* vtk_widget_ = nullptr;
   vtkGenericOpenGLRenderWindow* render_window_ = nullptr;

@@ -6,6 +6,7 @@
 #include <vtkCellData.h>
 #include <vtkCellPicker.h>
 #include <vtkIdTypeArray.h>
+#include <vtkLODActor.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPointPicker.h>
@@ -28,7 +29,10 @@ struct Scene::Impl {
   vtkNew<vtkActor> cad_actor;
   vtkNew<vtkUnsignedCharArray> cad_colours;
   vtkNew<vtkPolyData> point_data;
-  vtkNew<vtkActor> point_actor;
+  // While the view moves, a million points would take a software renderer most of a second:
+  // the LOD actor then draws a random subset (kInteractivePoints) and the full cloud at rest.
+  static constexpr int kInteractivePoints = 100000;
+  vtkNew<vtkLODActor> point_actor;
   vtkNew<vtkUnsignedCharArray> point_colours;
   vtkNew<vtkPolyData> segment_data;
   vtkNew<vtkActor> segment_actor;
@@ -39,7 +43,7 @@ struct Scene::Impl {
   int cad_highlight = -1;
 
   void Init() {
-    for (vtkActor* a : {cad_actor.Get(), point_actor.Get(), segment_actor.Get()}) {
+    for (vtkActor* a : {cad_actor.Get(), static_cast<vtkActor*>(point_actor.Get()), segment_actor.Get()}) {
       vtkNew<vtkPolyDataMapper> mapper;
       a->SetMapper(mapper);
       renderer->AddActor(a);
@@ -48,12 +52,13 @@ struct Scene::Impl {
     point_actor->GetMapper()->SetInputDataObject(point_data);
     segment_actor->GetMapper()->SetInputDataObject(segment_data);
     // Points and segments show the scale's colours exactly: no lighting on them.
-    for (vtkActor* a : {point_actor.Get(), segment_actor.Get()}) {
+    for (vtkActor* a : {static_cast<vtkActor*>(point_actor.Get()), segment_actor.Get()}) {
       a->GetProperty()->LightingOff();
       a->GetMapper()->SetColorModeToDirectScalars();
       a->GetMapper()->SetScalarModeToUsePointData();
     }
     point_actor->GetProperty()->SetPointSize(3.0);
+    point_actor->SetNumberOfCloudPoints(kInteractivePoints);
     segment_actor->GetProperty()->SetLineWidth(1.5);
     cad_actor->GetMapper()->SetColorModeToDirectScalars();
     cad_actor->GetMapper()->SetScalarModeToUseCellData();

@@ -1,6 +1,7 @@
 #include "gui/viewer.h"
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkLogger.h>
 
 #include <QApplication>
 #include <QMessageBox>
@@ -93,6 +94,9 @@ int RunViewer(const ViewerOptions& options) {
     model = ReadModelOrNull(loaded.inputs.cad_path);
   }
 
+  // VTK 9.1's own vtkLODActor calls deprecated shader APIs and logs a warning for each: keep
+  // VTK's log to errors so the terminal shows ours.
+  vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_ERROR);
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   static int argc = 1;
   static char name[] = "cadinspect";
@@ -104,7 +108,12 @@ int RunViewer(const ViewerOptions& options) {
   int exit_code = 0;
   auto finish_setup = [&] {
     window.ApplySettings(options.face, options.settings, options.set_interval, ViewFromOptions(options));
-    if (!options.screenshot_path.empty()) {
+    if (options.measure_frames > 0) {
+      QTimer::singleShot(0, &window, [&] {
+        std::cerr << "interaction: " << window.MeasureInteraction(options.measure_frames) << "\n";
+        QApplication::quit();
+      });
+    } else if (!options.screenshot_path.empty()) {
       QTimer::singleShot(0, &window, [&] {
         window.Render();
         QApplication::processEvents();
