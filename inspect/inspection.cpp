@@ -9,6 +9,7 @@
 
 #include "cad/closest_point.h"
 #include "common/logging.h"
+#include "segmentation/knn_index.h"
 
 namespace cadinspect {
 namespace {
@@ -112,6 +113,44 @@ bool FromString(const std::string& text, InspectionSummary::Termination* t) {
   return false;
 }
 
+// Marks the out-of-band points of one face that no neighbour on the same side supports
+// (InspectionOptions::defect_support_radius_mm): they become outliers of the face (edge = 1,
+// deviation NaN). pts / dev / edge: the face's points, #P each. Returns how many were marked.
+static size_t MarkIsolatedOutOfBand(const std::vector<Eigen::Vector3d>& pts, const FaceTolerance& band,
+                             double outlier_distance_mm, const InspectionOptions& options,
+                             std::vector<double>* dev, std::vector<uint8_t>* edge) {
+  if (options.defect_min_support == 0 || options.defect_support_radius_mm <= 0.0) return 0;
+  // -1 below, +1 above, 0 in band / outlier / already excluded.
+  std::vector<int8_t> side(pts.size(), 0);
+  std::vector<Eigen::Vector3d> out_points;
+  std::vector<size_t> out_index;
+  for (size_t k = 0; k < pts.size(); ++k) {
+    const double d = (*dev)[k];
+    if ((*edge)[k] || !(std::abs(d) <= outlier_distance_mm)) continue;
+    side[k] = d > band.upper_mm ? 1 : d < band.lower_mm ? -1 : 0;
+    if (side[k] != 0) {
+      out_points.push_back(pts[k]);
+      out_index.push_back(k);
+    }
+  }
+  if (out_points.empty()) return 0;
+  const KnnIndex index(out_points);
+  std::vector<uint32_t> near;
+  std::vector<size_t> isolated;
+  const size_t want = static_cast<size_t>(options.defect_min_support) + 1;  // the point itself too
+  for (size_t j = 0; j < out_points.size(); ++j) {
+    index.WithinRadius(out_points[j], options.defect_support_radius_mm, 64, &near);
+    size_t support = 0;
+    for (uint32_t m : near) support += side[out_index[m]] == side[out_index[j]] ? 1 : 0;
+    if (support < want) isolated.push_back(out_index[j]);
+  }
+  for (size_t k : isolated) {
+    (*edge)[k] = 1;
+    (*dev)[k] = DeviationStatistics::kNaN;
+  }
+  return isolated.size();
+}
+
 bool InspectionOptions::Check(std::string* error) const {
   if (!registration.Check(error) || !segmentation.Check(error) || !form.Check(error)) return false;
   if (min_form_fit_points < 6) {
@@ -120,6 +159,10 @@ bool InspectionOptions::Check(std::string* error) const {
   }
   if (!(max_edge_offset_mm > 0.0)) {
     if (error) *error = "InspectionOptions::max_edge_offset_mm = " + std::to_string(max_edge_offset_mm) + ", must be > 0";
+    return false;
+  }
+  if (!(defect_support_radius_mm >= 0.0) || defect_min_support < 0) {
+    if (error) *error = "InspectionOptions::defect_support_radius_mm / defect_min_support must be >= 0";
     return false;
   }
   if (max_form_fit_points < 0) {
@@ -228,6 +271,7 @@ Status InspectLabelledPoints(const InspectionOptions& options, const CadModel& m
   prog.Update("inspection", 0.1);
 
   result->faces.assign(model.faces.size(), FaceResult{});
+  std::vector<size_t> isolated_counts(model.faces.size(), 0);
   double form_seconds = 0.0;
   std::vector<double> face_form_seconds(model.faces.size(), 0.0);
   tbb::parallel_for(size_t{0}, model.faces.size(), [&](size_t f) {
@@ -264,6 +308,7 @@ Status InspectLabelledPoints(const InspectionOptions& options, const CadModel& m
         dev[k] = DeviationStatistics::kNaN;
       }
     }
+    isolated_counts[f] = MarkIsolatedOutOfBand(pts, fr.tolerance, spec.outlier_distance_mm, options, &dev, &edge);
     fr.stats = ComputeDeviationStatistics(dev, pts, idx, fr.tolerance.lower_mm, fr.tolerance.upper_mm,
                                           spec.outlier_distance_mm, area, coverage);
     for (size_t k = 0; k < idx.size(); ++k) {
@@ -303,6 +348,12 @@ Status InspectLabelledPoints(const InspectionOptions& options, const CadModel& m
     face_form_seconds[f] = Seconds(tf);
   });
   for (double s : face_form_seconds) form_seconds += s;
+  size_t isolated = 0;
+  for (size_t c : isolated_counts) isolated += c;
+  if (isolated > 0) {
+    CI_LOG(kInfo) << "inspection: " << isolated << " isolated out-of-band points (no support within "
+                  << options.defect_support_radius_mm << " mm): counted as outliers";
+  }
   prog.Update("inspection", 0.8);
 
   // Whole-part row: every non-outlier point of the inspected faces, each against its own band.

@@ -37,6 +37,16 @@ struct InspectionOptions {
   // outlier of the face, mm. Interior feet are orthogonal projections (tangential part ~1e-9
   // mm); 0.01 mm is 40 % of the sensor sigma: a point that far past the edge is not the face.
   double max_edge_offset_mm = 0.01;
+  // Isolated out-of-band points are outliers: a point beyond its face's band counts only when
+  // at least defect_min_support other points of the face within defect_support_radius_mm are
+  // beyond the band on the same side. A defect the scan resolves at all covers many samples
+  // (the demo sensor samples every 0.5 mm along a profile, profiles up to 1.5 mm apart: a
+  // 0.3 mm bump of radius 2 mm holds > 10 points), while speckle, multipath and clutter points
+  // that survive labelling stand alone or in twos and threes along one profile (multipath near
+  // a concave edge). With sigma = 0.025 mm a +-0.1 mm band is 4 sigma: four noise points out of
+  // band on one side within 2 mm are negligible. 0: every out-of-band point counts.
+  double defect_support_radius_mm = 2.0;
+  int defect_min_support = 3;
   // At most this many points per face go into a form fit (deterministic stride subsample);
   // 0: all. 20 000 points pin the fitted parameters to sigma / 140 (0.2 um at the 0.025 mm
   // sensor), while the form error (peak-to-valley) of a subsample can only be smaller than the

@@ -40,9 +40,11 @@ struct Simulated {
 };
 
 // The demo sensor (five table views, sigma 0.025 mm) on model with optional defects YAML.
-Simulated Simulate(const CadModel& model, uint64_t seed, const std::string& defects_yaml = "") {
+Simulated Simulate(const CadModel& model, uint64_t seed, const std::string& defects_yaml = "",
+                   double outlier_fraction = 0.0) {
   SimulationOptions sim;
   EXPECT_TRUE(LoadSensorOptions(testing::FixturePath("demo/sensor.yaml"), &sim.sensor).ok());
+  sim.sensor.outlier_fraction = outlier_fraction;
   sim.seed = seed;
   sim.scan_from_cad = RigidTransform::FromTranslationEulerDeg({15, -10, 0}, {3, -2, 30});
   if (!defects_yaml.empty()) EXPECT_TRUE(ParseDefectSpec(defects_yaml, "defects", &sim.defects).ok());
@@ -148,6 +150,26 @@ TEST(Inspection, BumpIsReworkOnItsFace) {
   EXPECT_GT(s.excess_volume_mm3, 0.0);
   ASSERT_FALSE(r.result.reasons.empty());
   EXPECT_EQ(r.result.reasons[0].face_id, 1);
+}
+
+TEST(Inspection, NominalScanWithThirtyPercentOutliersPasses) {
+  // Clutter, speckle and multipath: what labelling lets through stands isolated and must not
+  // gate the part (InspectionOptions::defect_min_support).
+  const Demo* demo = LoadDemo();
+  ASSERT_TRUE(demo);
+  const Inspected r = Inspect(*demo, Simulate(demo->model, 2, "", 0.3), demo->spec);
+  EXPECT_EQ(r.result.verdict, Verdict::kPass) << FaceTable(r.result);
+}
+
+TEST(Inspection, SmallBumpIsStillRework) {
+  // A 0.3 mm bump of radius 2.5 mm: the smallest defect the support rule is documented to keep
+  // (> 10 samples at this sensor's spacing).
+  const Demo* demo = LoadDemo();
+  ASSERT_TRUE(demo);
+  const char* small = "defects:\n  - {face: 1, type: bump, height_mm: 0.3, radius_mm: 2.5, center_mm: [-10, -15, 20]}\n";
+  const Inspected r = Inspect(*demo, Simulate(demo->model, 5, small), demo->spec);
+  EXPECT_EQ(r.result.verdict, Verdict::kRework) << FaceTable(r.result);
+  EXPECT_EQ(r.result.faces[0].verdict, Verdict::kRework);
 }
 
 TEST(Inspection, DentIsFailOnItsFace) {
