@@ -27,4 +27,9 @@ void PrintError(const std::string& command, const std::string& message) {
   std::cerr << "cadinspect " << command << ": " << message << "\n";
 }
 
+int FailCommand(const std::string& command, const Status& status) {
+  PrintError(command, status.message());
+  return ExitCodeFor(status);
+}
+
 }  // namespace cadinspect

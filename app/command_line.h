@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "common/status.h"
+
 namespace CLI {
 class App;
 }
@@ -18,5 +20,7 @@ bool ParseCommandLine(CLI::App& app, const std::vector<std::string>& args, int* 
 
 // Prints "cadinspect <command>: <message>" to stderr.
 void PrintError(const std::string& command, const std::string& message);
+// Prints status's message for command and returns its exit code (common/status.h).
+int FailCommand(const std::string& command, const Status& status);
 
 }  // namespace cadinspect

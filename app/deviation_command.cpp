@@ -27,11 +27,6 @@ namespace {
 
 constexpr const char* kName = "deviation";
 
-int Fail(const Status& status) {
-  PrintError(kName, status.message());
-  return ExitCodeFor(status);
-}
-
 void Append(std::string* out, double value, std::chars_format format, int precision) {
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, format, precision);
@@ -79,26 +74,26 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
   ScanReadOptions scan_options;
   CadReadOptions cad_options;
   if (!FromString(units_text, &scan_options.units))
-    return Fail(Status::InvalidArgument("--units '" + units_text + "': must be mm, cm, m or in"));
+    return FailCommand(kName, Status::InvalidArgument("--units '" + units_text + "': must be mm, cm, m or in"));
   if (!FromString(cad_units_text, &cad_options.mesh_units))
-    return Fail(Status::InvalidArgument("--cad-units '" + cad_units_text + "': must be mm, cm, m or in"));
+    return FailCommand(kName, Status::InvalidArgument("--cad-units '" + cad_units_text + "': must be mm, cm, m or in"));
   if (!(max_distance_mm >= 0.0) || !std::isfinite(max_distance_mm))
-    return Fail(Status::InvalidArgument("--max-distance must be a finite value >= 0 (0: no limit)"));
+    return FailCommand(kName, Status::InvalidArgument("--max-distance must be a finite value >= 0 (0: no limit)"));
   cad_options.chord_tolerance_mm = chord_mm;
   std::string error;
-  if (!cad_options.Check(&error)) return Fail(Status::InvalidArgument(error));
+  if (!cad_options.Check(&error)) return FailCommand(kName, Status::InvalidArgument(error));
   const double limit_mm = max_distance_mm > 0.0 ? max_distance_mm : std::numeric_limits<double>::infinity();
 
   const auto t0 = std::chrono::steady_clock::now();
   CadModel model;
   CadReadSummary cad_summary;
   Status status = ReadCadModel(cad_path, cad_options, &model, &cad_summary);
-  if (!status.ok()) return Fail(status);
+  if (!status.ok()) return FailCommand(kName, status);
   for (const std::string& w : cad_summary.warnings) PrintError(kName, "warning: " + w);
   Scan scan;
   ScanReadInfo scan_info;
   status = ReadScan(scan_path, scan_options, &scan, &scan_info);
-  if (!status.ok()) return Fail(status);
+  if (!status.ok()) return FailCommand(kName, status);
   if (scan_info.dropped_non_finite > 0) {
     // The reader drops NaN points of unorganised clouds, so file positions are lost.
     PrintError(kName, "warning: " + scan_path + ": " + std::to_string(scan_info.dropped_non_finite) +
@@ -107,7 +102,7 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
   const auto t1 = std::chrono::steady_clock::now();
 
   const std::unique_ptr<CadProjector> projector = CadProjector::Build(model, ProjectionOptions(), &status);
-  if (!projector) return Fail(status);
+  if (!projector) return FailCommand(kName, status);
   std::vector<SurfaceProjection> results;
   projector->ProjectBatch(scan.points, limit_mm, &results);
   const auto t2 = std::chrono::steady_clock::now();
@@ -121,11 +116,11 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
     for (size_t k = b * kBlock; k < std::min(results.size(), (b + 1) * kBlock); ++k) AppendRow(&text, k, results[k]);
   });
   AtomicFile file(out_path);
-  if (!file.is_open()) return Fail(Status::InvalidInput(out_path + ": cannot create the output file"));
+  if (!file.is_open()) return FailCommand(kName, Status::InvalidInput(out_path + ": cannot create the output file"));
   file.stream() << "index,face_id,signed_distance_mm,foot_x,foot_y,foot_z,u,v\n";
   for (const std::string& text : blocks) file.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
   status = file.Commit();
-  if (!status.ok()) return Fail(status);
+  if (!status.ok()) return FailCommand(kName, status);
   const auto t3 = std::chrono::steady_clock::now();
 
   size_t on_face = 0, inexact = 0;

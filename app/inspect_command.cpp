@@ -30,11 +30,6 @@ namespace {
 
 constexpr const char* kName = "inspect";
 
-int Fail(const Status& status) {
-  PrintError(kName, status.message());
-  return ExitCodeFor(status);
-}
-
 struct Outputs {
   bool pdf = false;
 };
@@ -81,19 +76,19 @@ int RunInspectCommand(const std::vector<std::string>& args) {
 
   Outputs outputs;
   std::string error;
-  if (!ParseReports(reports, &outputs, &error)) return Fail(Status::InvalidArgument(error));
+  if (!ParseReports(reports, &outputs, &error)) return FailCommand(kName, Status::InvalidArgument(error));
   InspectionFiles files;
   files.cad_path = cad_path;
   files.scan_path = scan_path;
   files.tolerance_path = tol_path;
-  if (!FromString(units_text, &files.scan_units)) return Fail(Status::InvalidArgument("--units " + units_text + ": must be mm, cm, m or in"));
+  if (!FromString(units_text, &files.scan_units)) return FailCommand(kName, Status::InvalidArgument("--units " + units_text + ": must be mm, cm, m or in"));
   if (!FromString(cad_units_text, &files.cad.mesh_units)) {
-    return Fail(Status::InvalidArgument("--cad-units " + cad_units_text + ": must be mm, cm, m or in"));
+    return FailCommand(kName, Status::InvalidArgument("--cad-units " + cad_units_text + ": must be mm, cm, m or in"));
   }
   files.cad.chord_tolerance_mm = chord_mm;
-  if (!files.cad.Check(&error)) return Fail(Status::InvalidArgument("--chord-tolerance: " + error));
+  if (!files.cad.Check(&error)) return FailCommand(kName, Status::InvalidArgument("--chord-tolerance: " + error));
   if (std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir)) {
-    return Fail(Status::InvalidArgument("--out " + out_dir + ": exists and is not a directory"));
+    return FailCommand(kName, Status::InvalidArgument("--out " + out_dir + ": exists and is not a directory"));
   }
   InspectionOptions options;
   options.registration.seed = seed;
@@ -104,19 +99,19 @@ int RunInspectCommand(const std::vector<std::string>& args) {
   InspectionResult result;
   InspectionSummary summary;
   Status st = RunInspectionOnFiles(files, options, &model, &result, &summary, &progress);
-  if (!st.ok()) return Fail(st);
+  if (!st.ok()) return FailCommand(kName, st);
   const double read_seconds = result.times.read_seconds;
 
   const auto tw = std::chrono::steady_clock::now();
-  if (!(st = WriteResultFiles(out_dir, result)).ok()) return Fail(st);
+  if (!(st = WriteResultFiles(out_dir, result)).ok()) return FailCommand(kName, st);
   const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
   if (outputs.pdf) {
     PdfReportOptions pdf_options;
     pdf_options.creation_time_utc = InspectionTimeUtc();
     ReportImages images;
     const PdfReportSummary pdf = WritePdfReport(result, &model.mesh, pdf_options, out_dir + "/report.pdf", &images);
-    if (!pdf.ok()) return Fail(Status::InvalidInput(out_dir + "/report.pdf: " + pdf.message));
-    if (!(st = WriteReportImages(images, out_dir)).ok()) return Fail(st);
+    if (!pdf.ok()) return FailCommand(kName, Status::InvalidInput(out_dir + "/report.pdf: " + pdf.message));
+    if (!(st = WriteReportImages(images, out_dir)).ok()) return FailCommand(kName, st);
     if (verbose) std::cerr << pdf.BriefReport() << "\n";
   }
 

@@ -25,11 +25,6 @@ namespace {
 
 constexpr const char* kName = "register";
 
-int Fail(const Status& status) {
-  PrintError(kName, status.message());
-  return ExitCodeFor(status);
-}
-
 // The scan moved into the CAD frame, with the inlier mask and |distance| to the CAD.
 Scan AlignedScan(const Scan& scan, const RegistrationSummary& s, const CadProjector& projector) {
   Scan out = scan;
@@ -75,20 +70,20 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
   if (!ParseCommandLine(app, args, &exit_code)) return exit_code;
 
   LengthUnit units;
-  if (!FromString(units_text, &units)) return Fail(Status::InvalidArgument("--units " + units_text + ": must be mm, cm, m or in"));
+  if (!FromString(units_text, &units)) return FailCommand(kName, Status::InvalidArgument("--units " + units_text + ": must be mm, cm, m or in"));
   if (!FromString(coarse_text, &options.coarse_alignment)) {
-    return Fail(Status::InvalidArgument("--coarse " + coarse_text + ": must be auto, always or never"));
+    return FailCommand(kName, Status::InvalidArgument("--coarse " + coarse_text + ": must be auto, always or never"));
   }
   options.use_exact_surface = !no_exact;
   std::string error;
-  if (!options.Check(&error)) return Fail(Status::InvalidArgument(error));
+  if (!options.Check(&error)) return FailCommand(kName, Status::InvalidArgument(error));
   ScanFormat aligned_format = ScanFormat::kPlyBinary;
   if (!aligned_path.empty() && !ScanFormatFromPath(aligned_path, &aligned_format)) {
-    return Fail(Status::InvalidArgument("--aligned " + aligned_path + ": extension must be .ply, .pcd, .xyz, .asc, .csv or .txt"));
+    return FailCommand(kName, Status::InvalidArgument("--aligned " + aligned_path + ": extension must be .ply, .pcd, .xyz, .asc, .csv or .txt"));
   }
   RigidTransform initial;
   if (!initial_path.empty()) {
-    if (Status st = ReadRegistrationJson(initial_path, &initial); !st.ok()) return Fail(st);
+    if (Status st = ReadRegistrationJson(initial_path, &initial); !st.ok()) return FailCommand(kName, st);
   }
 
   TerminalProgress progress;
@@ -98,21 +93,21 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
   if (Status st = ReadModelAndScan(cad_path, CadReadOptions(), scan_path, units, ProjectionOptions{}, &model, &scan, &projector,
                                    &progress);
       !st.ok()) {
-    return Fail(st);
+    return FailCommand(kName, st);
   }
 
   const RegistrationSummary summary =
       RunRegistration(options, model, projector->index(), projector.get(), scan, &progress, initial);
   std::cout << (verbose ? summary.FullReport() : summary.BriefReport() + "\n");
   switch (summary.termination) {
-    case RegistrationTermination::kBadInput: return Fail(Status::InvalidInput(scan_path + ": " + summary.message));
-    case RegistrationTermination::kCancelled: return Fail(Status::Cancelled(summary.message));
+    case RegistrationTermination::kBadInput: return FailCommand(kName, Status::InvalidInput(scan_path + ": " + summary.message));
+    case RegistrationTermination::kCancelled: return FailCommand(kName, Status::Cancelled(summary.message));
     default: break;
   }
   if (!aligned_path.empty() && summary.has_pose()) {
-    if (Status st = WriteScan(aligned_path, AlignedScan(scan, summary, *projector), aligned_format); !st.ok()) return Fail(st);
+    if (Status st = WriteScan(aligned_path, AlignedScan(scan, summary, *projector), aligned_format); !st.ok()) return FailCommand(kName, st);
   }
-  if (Status st = WriteRegistrationJson(out_path, summary); !st.ok()) return Fail(st);
+  if (Status st = WriteRegistrationJson(out_path, summary); !st.ok()) return FailCommand(kName, st);
   std::cout << "wrote " << out_path << (aligned_path.empty() || !summary.has_pose() ? "" : ", " + aligned_path) << "\n";
   return summary.reliable() ? 0 : 30;
 }

@@ -21,11 +21,6 @@ namespace {
 
 constexpr const char* kName = "report";
 
-int Fail(const Status& status) {
-  PrintError(kName, status.message());
-  return ExitCodeFor(status);
-}
-
 }  // namespace
 
 int RunReportCommand(const std::vector<std::string>& args) {
@@ -46,16 +41,16 @@ int RunReportCommand(const std::vector<std::string>& args) {
   int exit_code = 0;
   if (!ParseCommandLine(app, args, &exit_code)) return exit_code;
   if (!FromString(paper_text, &options.paper))
-    return Fail(Status::InvalidArgument("--paper '" + paper_text + "': must be a4 or letter"));
+    return FailCommand(kName, Status::InvalidArgument("--paper '" + paper_text + "': must be a4 or letter"));
   options.organisation = organisation;
   options.face_sections = !no_face_pages;
   options.creation_time_utc = InspectionTimeUtc();  // the one field allowed to differ
   std::string error;
-  if (!options.Check(&error)) return Fail(Status::InvalidArgument(error));
+  if (!options.Check(&error)) return FailCommand(kName, Status::InvalidArgument(error));
 
   InspectionResult result;
   Status status = ReadResultFiles(result_dir, &result);
-  if (!status.ok()) return Fail(status);
+  if (!status.ok()) return FailCommand(kName, status);
   if (result.points.empty())
     std::cerr << "cadinspect report: warning: " << result_dir << " has no points.csv: the colour maps are empty\n";
 
@@ -76,12 +71,12 @@ int RunReportCommand(const std::vector<std::string>& args) {
   ReportImages images;
   const PdfReportSummary summary = WritePdfReport(result, mesh, options, out_path, &images);
   if (!summary.ok()) {
-    return Fail(summary.termination == PdfReportTermination::kInvalidOptions ? Status::InvalidArgument(summary.message)
+    return FailCommand(kName, summary.termination == PdfReportTermination::kInvalidOptions ? Status::InvalidArgument(summary.message)
                                                                              : Status::InvalidInput(summary.message));
   }
   if (!images_dir.empty()) {
     status = WriteReportImages(images, images_dir);
-    if (!status.ok()) return Fail(status);
+    if (!status.ok()) return FailCommand(kName, status);
   }
   std::cout << out_path << ": " << summary.pages << " pages, verdict " << ToString(result.verdict) << "\n";
   return 0;

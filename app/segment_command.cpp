@@ -27,11 +27,6 @@ namespace {
 
 constexpr const char* kName = "segment";
 
-int Fail(const Status& status) {
-  PrintError(kName, status.message());
-  return ExitCodeFor(status);
-}
-
 // "%.6f" (1 nm) or "nan": deterministic text.
 void Number(double v, std::string* out) {
   char buffer[32];
@@ -105,15 +100,15 @@ int RunSegmentCommand(const std::vector<std::string>& args) {
   if (!ParseCommandLine(app, args, &exit_code)) return exit_code;
 
   if ((pose_path.empty() ? 0 : 1) + (run_registration ? 1 : 0) + (aligned ? 1 : 0) != 1) {
-    return Fail(Status::InvalidArgument("give exactly one of --pose pose.json, --register, --aligned"));
+    return FailCommand(kName, Status::InvalidArgument("give exactly one of --pose pose.json, --register, --aligned"));
   }
   LengthUnit units;
-  if (!FromString(units_text, &units)) return Fail(Status::InvalidArgument("--units " + units_text + ": must be mm, cm, m or in"));
+  if (!FromString(units_text, &units)) return FailCommand(kName, Status::InvalidArgument("--units " + units_text + ": must be mm, cm, m or in"));
   std::string error;
-  if (!o.Check(&error)) return Fail(Status::InvalidArgument(error));
+  if (!o.Check(&error)) return FailCommand(kName, Status::InvalidArgument(error));
   RigidTransform cad_from_scan;
   if (!pose_path.empty()) {
-    if (Status st = ReadRegistrationJson(pose_path, &cad_from_scan); !st.ok()) return Fail(st);
+    if (Status st = ReadRegistrationJson(pose_path, &cad_from_scan); !st.ok()) return FailCommand(kName, st);
   }
 
   TerminalProgress progress;
@@ -123,13 +118,13 @@ int RunSegmentCommand(const std::vector<std::string>& args) {
   if (Status st = ReadModelAndScan(cad_path, CadReadOptions(), scan_path, units, o.projection, &model, &scan, &projector,
                                    &progress);
       !st.ok()) {
-    return Fail(st);
+    return FailCommand(kName, st);
   }
   if (run_registration) {
     const RegistrationSummary reg = RunRegistration(RegistrationOptions(), model, projector->index(),
                                                     projector.get(), scan, &progress);
     std::cout << reg.BriefReport() << "\n";
-    if (!reg.has_pose()) return Fail(Status::InvalidInput(scan_path + ": registration found no pose: " + reg.message));
+    if (!reg.has_pose()) return FailCommand(kName, Status::InvalidInput(scan_path + ": registration found no pose: " + reg.message));
     cad_from_scan = reg.cad_from_scan;
   }
 
@@ -140,12 +135,12 @@ int RunSegmentCommand(const std::vector<std::string>& args) {
   using T = SegmentationSummary::Termination;
   switch (summary.termination) {
     case T::kSuccess: break;
-    case T::kInvalidOptions: return Fail(Status::InvalidArgument(summary.message));
-    case T::kPoseMismatch: return Fail(Status::InvalidInput(scan_path + ": " + summary.message));
-    case T::kCancelled: return Fail(Status::Cancelled(summary.message));
-    case T::kNotRun: return Fail(Status::Internal("segmentation did not run"));
+    case T::kInvalidOptions: return FailCommand(kName, Status::InvalidArgument(summary.message));
+    case T::kPoseMismatch: return FailCommand(kName, Status::InvalidInput(scan_path + ": " + summary.message));
+    case T::kCancelled: return FailCommand(kName, Status::Cancelled(summary.message));
+    case T::kNotRun: return FailCommand(kName, Status::Internal("segmentation did not run"));
   }
-  if (Status st = WriteLabelsCsv(out_path, labelling); !st.ok()) return Fail(st);
+  if (Status st = WriteLabelsCsv(out_path, labelling); !st.ok()) return FailCommand(kName, st);
   std::cout << "wrote " << out_path << "\n";
   return 0;
 }

@@ -50,11 +50,6 @@ bool ParsePose(const std::string& text, SimulationOptions* options, std::string*
   return true;
 }
 
-int Fail(const Status& status) {
-  PrintError(kName, status.message());
-  return ExitCodeFor(status);
-}
-
 }  // namespace
 
 int RunSimulateCommand(const std::vector<std::string>& args) {
@@ -83,47 +78,47 @@ int RunSimulateCommand(const std::vector<std::string>& args) {
   options.seed = seed;
   options.keep_sensor_origins = origins;
   std::string error;
-  if (!ParsePose(pose_text, &options, &error)) return Fail(Status::InvalidArgument(error));
+  if (!ParsePose(pose_text, &options, &error)) return FailCommand(kName, Status::InvalidArgument(error));
   ScanFormat format;
   if (!ScanFormatFromPath(out_path, &format)) {
-    return Fail(Status::InvalidArgument("--out " + out_path + ": extension must be .ply, .pcd, .xyz, .asc, .csv or .txt"));
+    return FailCommand(kName, Status::InvalidArgument("--out " + out_path + ": extension must be .ply, .pcd, .xyz, .asc, .csv or .txt"));
   }
-  if (LowerExtension(truth_path) != "json") return Fail(Status::InvalidArgument("--truth " + truth_path + ": must end in .json"));
+  if (LowerExtension(truth_path) != "json") return FailCommand(kName, Status::InvalidArgument("--truth " + truth_path + ": must end in .json"));
   if (!sensor_path.empty()) {
     const Status st = LoadSensorOptions(sensor_path, &options.sensor);
-    if (!st.ok()) return Fail(st);
+    if (!st.ok()) return FailCommand(kName, st);
   }
   if (outlier_fraction >= 0.0 || app.count("--outlier-fraction") > 0) {
     if (!(outlier_fraction >= 0.0 && outlier_fraction <= 0.8)) {
-      return Fail(Status::InvalidArgument("--outlier-fraction " + std::to_string(outlier_fraction) + ": must be in [0, 0.8]"));
+      return FailCommand(kName, Status::InvalidArgument("--outlier-fraction " + std::to_string(outlier_fraction) + ": must be in [0, 0.8]"));
     }
     options.sensor.outlier_fraction = outlier_fraction;
   }
   if (!defects_path.empty()) {
     const Status st = LoadDefectSpec(defects_path, &options.defects);
-    if (!st.ok()) return Fail(st);
+    if (!st.ok()) return FailCommand(kName, st);
   }
-  if (!options.Check(&error)) return Fail(Status::InvalidArgument(error));
+  if (!options.Check(&error)) return FailCommand(kName, Status::InvalidArgument(error));
 
   TerminalProgress progress;
   CadReadOptions read_options;
   read_options.chord_tolerance_mm = chord_mm;
-  if (!read_options.Check(&error)) return Fail(Status::InvalidArgument("--chord-tolerance: " + error));
+  if (!read_options.Check(&error)) return FailCommand(kName, Status::InvalidArgument("--chord-tolerance: " + error));
   CadModel model;
   CadReadSummary read_summary;
   Status st = ReadCadModel(cad_path, read_options, &model, &read_summary, &progress);
-  if (!st.ok()) return Fail(st);
+  if (!st.ok()) return FailCommand(kName, st);
 
   Scan scan;
   ScanTruth truth;
   const SimulationSummary summary = RunSimulation(options, model, &scan, &truth, &progress);
   switch (summary.termination) {
     case SimulationSummary::Termination::kSuccess: break;
-    case SimulationSummary::Termination::kCancelled: return Fail(Status::Cancelled(summary.message));
+    case SimulationSummary::Termination::kCancelled: return FailCommand(kName, Status::Cancelled(summary.message));
     case SimulationSummary::Termination::kInvalidInput:  // a defect that does not fit the model
-      return Fail(Status::InvalidInput((defects_path.empty() ? cad_path : defects_path) + ": " + summary.message));
+      return FailCommand(kName, Status::InvalidInput((defects_path.empty() ? cad_path : defects_path) + ": " + summary.message));
     default:  // no point: the pose, stand-off or depth of field miss the part
-      return Fail(Status::InvalidInput(cad_path + ": " + summary.message));
+      return FailCommand(kName, Status::InvalidInput(cad_path + ": " + summary.message));
   }
   truth.cad_path = cad_path;
 
@@ -142,7 +137,7 @@ int RunSimulateCommand(const std::vector<std::string>& args) {
   }
   if (!st.ok()) {
     std::remove(scan_temp.c_str());
-    return Fail(st);
+    return FailCommand(kName, st);
   }
   std::cout << (verbose ? summary.FullReport() : summary.BriefReport() + "\n");
   std::cout << "wrote " << out_path << ", " << truth_path << ", " << TruthCsvPathFor(truth_path) << "\n";
