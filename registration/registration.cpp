@@ -16,6 +16,7 @@
 #include "registration/coarse_alignment.h"
 #include "registration/icp.h"
 #include "registration/lmeds_icp.h"
+#include "registration/point_to_plane.h"
 #include "registration/pose_covariance.h"
 #include "registration/surface_model.h"
 
@@ -65,7 +66,13 @@ struct Attempt {
   int iterations = 0;
   bool converged = false;
   bool cancelled = false;
+  double lmeds_seconds = 0.0;
+  double refine_seconds = 0.0;
 };
+
+double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, const SurfaceModel& fine,
                      const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& score,
@@ -79,7 +86,10 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
   lo.icp.convergence_tolerance = o.convergence_tolerance;
   lo.score_quantile = o.score_quantile;
   lo.inlier_factor = o.inlier_factor;
+  const auto lmeds_start = std::chrono::steady_clock::now();
   const LmedsResult lmeds = RunLmedsIcp(lo, coarse, points, score, start, rng, progress);
+  a.lmeds_seconds = SecondsSince(lmeds_start);
+  const auto refine_start = std::chrono::steady_clock::now();
   a.pose = lmeds.cad_from_scan;
   a.lmeds_score_mm2 = lmeds.score_mm2;
   a.lmeds_trials = lmeds.trials;
@@ -87,63 +97,96 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
   if (a.cancelled || !std::isfinite(lmeds.score_mm2)) return a;
   // Paper §4.1: s from the LMedS median over the whole (scoring) set.
   double s = RobustScale(lmeds.score_mm2, score.size());
-  IcpOptions icp;
-  icp.max_iterations = o.max_icp_iterations;
-  icp.convergence_tolerance = o.convergence_tolerance;
-  // Rounds of (select inliers, least-squares ICP on them). An inlier set chosen at a pose
-  // that is still off favours points agreeing with that pose, so one round only goes part of
-  // the way (about a factor 3-4 per round): rounds repeat until one moves no point of the part
-  // by more than 1e-3 s, first on the tessellation, then on the exact surface.
+  // Paper §4 step 3: least-squares (Horn, point-to-point) ICP on the inliers, on a subset.
+  {
+    const double threshold = std::max(o.inlier_factor * s, 1e-9);
+    const std::vector<double> d = Distances(coarse, refine, a.pose, threshold);
+    std::vector<Eigen::Vector3d> p2p;
+    for (size_t i = 0; i < refine.size(); ++i) {
+      if (d[i] <= threshold) p2p.push_back(refine[i]);
+    }
+    if (p2p.size() >= 7) {
+      if (p2p.size() > 5000) p2p = Gather(p2p, SampleIndices(p2p.size(), 5000, rng));
+      IcpOptions icp;
+      icp.max_iterations = o.max_icp_iterations;
+      icp.convergence_tolerance = o.convergence_tolerance;
+      a.pose = RunIcp(icp, IcpMetric::kPointToPoint, coarse, p2p, a.pose).cad_from_scan;
+    }
+  }
+  // Then rounds of (select inliers, one point-to-plane step on them), each from one closest-
+  // point pass over the refinement set: the pass at the new pose gives both the robust scale
+  // of the previous inliers (Rousseeuw's formula: it shrinks to the noise level as the inliers
+  // stop containing outliers) and the next inlier set. An inlier set chosen at a pose that is
+  // still off favours points agreeing with that pose, so one round only goes part of the way
+  // (about a factor 3-4 per round). Rounds stop once one moves no point of the part by more
+  // than a fraction of s: 0.1 s on the tessellation when the exact surface follows (its chord
+  // error, ~0.005 mm, biases the pose at that level anyway), 1e-3 s on the final surface.
   const double rho = SampleScale(refine);
   Eigen::Vector3d centre_in_scan = Eigen::Vector3d::Zero();
   for (const auto& p : refine) centre_in_scan += p;
   centre_in_scan /= static_cast<double>(std::max<size_t>(1, refine.size()));
-  int done_rounds = 0;
+  std::vector<uint8_t> inlier;  // of refine, at the previous pass
+  std::vector<Eigen::Vector3d> moved(refine.size());
+  std::vector<SurfacePoint> hits;
   for (int phase = 0; phase < 2; ++phase) {
     const SurfaceModel& surface = phase == 0 ? coarse : fine;
     if (phase == 1 && &fine == &coarse) break;
-    for (int round = 0; round < o.refinement_rounds; ++round, ++done_rounds) {
+    const bool final_phase = phase == 1 || &fine == &coarse;
+    const double settle = final_phase ? 1e-3 : 0.1;
+    double last_move_mm = std::numeric_limits<double>::infinity();
+    a.converged = false;
+    for (int round = 0; round <= o.refinement_rounds; ++round) {
       if (progress && progress->IsCancelled()) {
         a.cancelled = true;
         return a;
       }
+      // Twice the inlier threshold: s may grow a little from one pass to the next.
       const double threshold = std::max(o.inlier_factor * s, 1e-9);
-      const std::vector<double> d = Distances(surface, refine, a.pose, threshold);
-      std::vector<Eigen::Vector3d> inliers;
-      for (size_t i = 0; i < refine.size(); ++i) {
-        if (d[i] <= threshold) inliers.push_back(refine[i]);
+      for (size_t i = 0; i < refine.size(); ++i) moved[i] = a.pose * refine[i];
+      surface.Closest(moved, 2.0 * threshold, &hits);
+      auto dist = [&](size_t i) { return hits[i].found ? hits[i].distance_mm : std::numeric_limits<double>::infinity(); };
+      if (!inlier.empty()) {
+        std::vector<double> d;
+        for (size_t i = 0; i < refine.size(); ++i) {
+          if (inlier[i]) d.push_back(dist(i));
+        }
+        s = RobustScale(MedianSquared(d), d.size());
       }
-      if (inliers.size() < 7) break;
-      const RigidTransform before = a.pose;
-      if (done_rounds == 0) {
-        // Paper §4 step 3: least-squares (Horn, point-to-point) ICP on the inliers, on a subset.
-        std::vector<Eigen::Vector3d> p2p = inliers;
-        if (p2p.size() > 5000) p2p = Gather(inliers, SampleIndices(inliers.size(), 5000, rng));
-        icp.max_correspondence_distance_mm = std::numeric_limits<double>::infinity();
-        a.pose = RunIcp(icp, IcpMetric::kPointToPoint, coarse, p2p, a.pose).cad_from_scan;
-      }
-      icp.reject_boundary = true;
-      const IcpResult fit = RunIcp(icp, IcpMetric::kPointToPlane, surface, inliers, a.pose);
-      icp.reject_boundary = false;
-      a.pose = fit.cad_from_scan;
-      a.iterations += fit.iterations;
-      a.converged = fit.converged;
-      // Rousseeuw's formula on the current inlier set: it shrinks to the noise level as the
-      // inliers stop containing outliers.
-      s = RobustScale(MedianSquared(Distances(surface, inliers, a.pose, threshold)), inliers.size());
-      if (progress) progress->Update("registration", 0.5 + 0.2 * phase + 0.2 * (round + 1) / o.refinement_rounds);
-      // Largest motion of the part: the shift of its centroid plus the turn over its size.
-      const RigidTransform step = a.pose * before.Inverse();
-      const Eigen::Vector3d c = a.pose * centre_in_scan;
-      const double moved_mm = (step * c - c).norm() + step.RotationAngleDeg() * M_PI / 180.0 * rho;
-      if (moved_mm < 1e-3 * s) {
-        ++done_rounds;
+      if (round > 0 && last_move_mm < settle * s) {
+        a.converged = true;
         break;
       }
-      if (round + 1 == o.refinement_rounds) a.converged = false;  // rounds did not settle
+      if (round == o.refinement_rounds) break;  // rounds did not settle
+      const double t = std::max(o.inlier_factor * s, 1e-9);
+      inlier.assign(refine.size(), 0);
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      size_t count = 0;
+      for (size_t i = 0; i < refine.size(); ++i) {
+        if (!(dist(i) <= t)) continue;
+        inlier[i] = 1;
+        if (hits[i].on_boundary) continue;
+        centre += moved[i];
+        ++count;
+      }
+      if (count < 7) break;
+      PointToPlaneSystem system(centre / static_cast<double>(count));
+      for (size_t i = 0; i < refine.size(); ++i) {
+        if (inlier[i] && !hits[i].on_boundary) system.Add(moved[i], hits[i].point, hits[i].normal);
+      }
+      RigidTransform delta;
+      if (!SolvePointToPlane(system, &delta)) break;
+      a.pose = delta * a.pose;
+      ++a.iterations;
+      // Largest motion of the part: the shift of its centroid plus the turn over its size.
+      const Eigen::Vector3d c = a.pose * centre_in_scan;
+      last_move_mm = (delta * c - c).norm() + delta.RotationAngleDeg() * M_PI / 180.0 * rho;
+      if (progress) {
+        progress->Update("registration", 0.5 + 0.2 * phase + 0.2 * (round + 1) / o.refinement_rounds);
+      }
     }
   }
   a.scale_mm = s;
+  a.refine_seconds = SecondsSince(refine_start);
   return a;
 }
 
@@ -151,6 +194,7 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
 void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::vector<Eigen::Vector3d>& points,
             const std::vector<size_t>& finite_index, size_t refine_count, const Attempt& a,
             RegistrationSummary* s) {
+  const auto finish_start = std::chrono::steady_clock::now();
   s->cad_from_scan = a.pose;
   s->lmeds_median_mm = std::sqrt(a.lmeds_score_mm2);
   s->lmeds_trials += a.lmeds_trials;
@@ -229,6 +273,9 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
     << Mm(s->rms_residual_mm) << " mm";
   if (!why.str().empty()) m << "; unreliable: " << why.str().substr(0, why.str().size() - 2);
   s->message = m.str();
+  s->lmeds_seconds += a.lmeds_seconds;
+  s->refine_seconds += a.refine_seconds;
+  s->finish_seconds += SecondsSince(finish_start);
 }
 
 // Better = reliable first, then more inliers.
@@ -247,7 +294,7 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
   auto done = [&](RegistrationTermination t, const std::string& message) {
     summary.termination = t;
     summary.message = message;
-    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    summary.seconds = SecondsSince(start_time);
     CI_LOG(kInfo) << summary.BriefReport();
     return summary;
   };
@@ -322,8 +369,10 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
       CoarseAlignmentOptions co;
       co.sample_size = options.coarse_sample_size;
       const RigidTransform seed_pose = summary.has_pose() ? summary.cad_from_scan : initial_cad_from_scan;
+      const auto coarse_start = std::chrono::steady_clock::now();
       const CoarseAlignmentResult c =
           RunCoarseAlignment(co, coarse, points, seed_pose, options.seed + 1, progress);
+      summary.coarse_seconds = SecondsSince(coarse_start);
       cancelled = c.cancelled;
       if (!cancelled && !c.candidates.empty()) {
         const RigidTransform& best = c.candidates.front().cad_from_scan;
@@ -345,6 +394,9 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
           summary.coarse_alignment_run = true;
           summary.coarse_candidates = global.coarse_candidates;
           summary.lmeds_trials = global.lmeds_trials;
+          summary.lmeds_seconds = global.lmeds_seconds;
+          summary.refine_seconds = global.refine_seconds;
+          summary.finish_seconds = global.finish_seconds;
         }
       }
     }

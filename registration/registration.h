@@ -49,10 +49,10 @@ struct RegistrationOptions {
   double score_quantile = 0.5;
   // Inliers: distance <= inlier_factor * s, s = 1.4826 (1 + 5 / (n - 6)) sqrt(median r^2).
   double inlier_factor = 2.5;
-  // Most rounds of (inlier selection, least-squares ICP) after the LMedS stage, on the
-  // tessellation and again on the exact surface; each recomputes s from the inliers'
-  // residuals, and rounds stop once one moves the part by less than 1e-3 s.
-  int refinement_rounds = 10;
+  // Most rounds of (inlier selection, one point-to-plane step on the inliers) after the LMedS
+  // stage, on the tessellation and again on the exact surface; each pass recomputes s from the
+  // inliers' residuals, and rounds stop once one moves the part by less than a fraction of s.
+  int refinement_rounds = 20;
   // Points of the inlier set used by the point-to-point and point-to-plane iterations
   // (0: all). The covariance, inlier mask and residuals always use every point.
   int max_refinement_points = 200000;
@@ -157,6 +157,11 @@ struct RegistrationSummary {
 
   std::vector<RegistrationFlag> flags;
   double seconds = 0.0;
+  // Wall time per stage, summed over the attempts (initial pose and coarse candidate), s.
+  double lmeds_seconds = 0.0;    // LMedS subsample ICPs and scoring
+  double refine_seconds = 0.0;   // inlier rounds on the tessellation and the exact surface
+  double coarse_seconds = 0.0;   // coarse alignment candidates
+  double finish_seconds = 0.0;   // residuals of every point, inlier mask, covariance
 
   // A pose was found, and nothing flagged it.
   bool reliable() const;

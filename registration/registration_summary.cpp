@@ -131,7 +131,9 @@ std::string RegistrationSummary::FullReport() const {
       << ", " << Num(covariance_centre_in_cad.z(), 6) << ") mm\n"
       << "relative eigenvalues:  ";
   for (int k = 0; k < 6; ++k) out << " " << Num(relative_eigenvalues(k), 3);
-  out << "\ntime:                   " << Num(seconds, 3) << " s\n";
+  out << "\ntime:                   " << Num(seconds, 3) << " s (LMedS " << Num(lmeds_seconds, 3) << ", refinement "
+      << Num(refine_seconds, 3) << ", coarse alignment " << Num(coarse_seconds, 3) << ", final residuals "
+      << Num(finish_seconds, 3) << ")\n";
   return out.str();
 }
 

@@ -70,24 +70,33 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
                      [](const Entry& a, const Entry& b) { return a.key < b.key; });
   std::vector<VoxelKey> voxels;
   std::vector<uint32_t> starts;
+  // Voxels of face f: [face_first[f], face_first[f + 1]) (faces without points: empty).
+  std::vector<uint32_t> face_first(static_cast<size_t>(num_faces) + 2, 0);
   for (size_t i = 0; i < entries.size(); ++i) {
     if (i == 0 || !(entries[i].key == entries[i - 1].key)) {
       voxels.push_back(entries[i].key);
       starts.push_back(static_cast<uint32_t>(i));
+      ++face_first[static_cast<size_t>(entries[i].key.face) + 1];
     }
   }
   starts.push_back(static_cast<uint32_t>(entries.size()));
+  for (size_t f = 1; f < face_first.size(); ++f) face_first[f] += face_first[f - 1];
 
+  // The sample's own voxel first: on a covered face it almost always holds a foot within
+  // cell_mm, so the 26 neighbours are searched only near the coverage's edge.
+  static constexpr int kOrder[3] = {0, -1, 1};
   auto covered = [&](int face, const Eigen::Vector3d& s) {
     int64_t x, y, z;
     cell_of(s, &x, &y, &z);
     const double r2 = cell_mm * cell_mm;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
+    const auto first = voxels.begin() + face_first[static_cast<size_t>(face)];
+    const auto last = voxels.begin() + face_first[static_cast<size_t>(face) + 1];
+    for (int dx : kOrder) {
+      for (int dy : kOrder) {
+        for (int dz : kOrder) {
           const VoxelKey key{face, Pack(x + dx, y + dy, z + dz)};
-          const auto it = std::lower_bound(voxels.begin(), voxels.end(), key);
-          if (it == voxels.end() || !(*it == key)) continue;
+          const auto it = std::lower_bound(first, last, key);
+          if (it == last || !(*it == key)) continue;
           const size_t v = static_cast<size_t>(it - voxels.begin());
           for (uint32_t e = starts[v]; e < starts[v + 1]; ++e) {
             if ((feet[entries[e].point] - s).squaredNorm() <= r2) return true;
@@ -109,7 +118,7 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
     const Eigen::Vector3d a = mesh.vertices[tri(0)], b = mesh.vertices[tri(1)], c = mesh.vertices[tri(2)];
     const double whole = mesh.TriangleArea(t);
     tri_area[t] = whole;
-    if (!(whole > 0.0)) return;
+    if (!(whole > 0.0) || face_first[face] == face_first[face + 1]) return;  // no point on the face
     const int m = Subdivisions(a, b, c, cell_mm);
     const Eigen::Vector3d du = (b - a) / m, dv = (c - a) / m;
     const double piece = whole / (static_cast<double>(m) * m);
