@@ -4,6 +4,8 @@
 #include <cmath>
 #include <nanoflann.hpp>
 
+#include "cad/closest_point.h"
+
 namespace cadinspect {
 namespace {
 
@@ -34,10 +36,12 @@ struct KnnIndex::Impl {
 KnnIndex::KnnIndex(const std::vector<Eigen::Vector3d>& points) : impl_(std::make_unique<Impl>()) {
   impl_->cloud.points.reserve(points.size());
   impl_->original.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite()) continue;
+  // Stored in Morton order (non-finite points come last and are left out): neighbours in space
+  // are neighbours in memory, so a query touches few cache lines whatever the input's order.
+  for (uint32_t i : SpatialOrder(points)) {
+    if (!points[i].allFinite()) break;
     impl_->cloud.points.push_back(points[i].cast<float>());
-    impl_->original.push_back(static_cast<uint32_t>(i));
+    impl_->original.push_back(i);
   }
   impl_->tree = std::make_unique<Tree>(3, impl_->cloud,
                                        nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "cad/closest_point.h"
 #include "common/logging.h"
 #include "segmentation/face_candidates.h"
 #include "segmentation/face_coverage.h"
@@ -301,6 +302,8 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
   labels.resize(in.points.size());
   tbb::combinable<Scratch> scratch;
   const size_t n = in.points.size();
+  // Points in Morton order: consecutive points share k-d tree leaves, BVH nodes and faces.
+  const std::vector<uint32_t> order = SpatialOrder(in.points);
   const size_t chunk = std::max<size_t>(8192, n / 50);
   const Clock::time_point loop_start = Clock::now();
   for (size_t begin = 0; begin < n; begin += chunk) {
@@ -315,7 +318,10 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
     tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 256),
                       [&](const tbb::blocked_range<size_t>& r) {
                         Scratch& s = scratch.local();
-                        for (size_t i = r.begin(); i < r.end(); ++i) labeller.Label(i, &s, &labels[i]);
+                        for (size_t j = r.begin(); j < r.end(); ++j) {
+                          const uint32_t i = order[j];
+                          labeller.Label(i, &s, &labels[i]);
+                        }
                       });
     prog.Update("segmentation", static_cast<double>(end) / n);
   }

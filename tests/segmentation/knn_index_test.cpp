@@ -92,6 +92,37 @@ TEST(KnnIndex, WithinRadiusMatchesBruteForceAndCaps) {
             std::set<uint32_t>(nearest.begin(), nearest.end()));
 }
 
+// A scan-like cloud (a 200 x 200 mm sheet, dense, plus a few far points and duplicates):
+// queries on and off the sheet, beyond the cloud's bounding box and with k above the point
+// count match brute force.
+TEST(KnnIndex, SheetAndFarQueriesMatchBruteForce) {
+  std::vector<Eigen::Vector3d> points;
+  Rng& rng = testing::TestRng();
+  for (int i = 0; i < 40000; ++i) {
+    points.emplace_back(rng.Uniform(-100, 100), rng.Uniform(-100, 100), rng.Normal(0.0, 0.025));
+  }
+  for (int i = 0; i < 20; ++i) points.emplace_back(rng.Uniform(-100, 100), rng.Uniform(-100, 100), 300.0);
+  for (int i = 0; i < 5; ++i) points.push_back(points[17]);  // duplicates
+  const KnnIndex index(points);
+  std::vector<uint32_t> found;
+  std::vector<float> d2;
+  const std::vector<Eigen::Vector3d> queries = {points[17], points[40005], Eigen::Vector3d(0, 0, 150),
+                                                Eigen::Vector3d(500, -800, 40), Eigen::Vector3d(-100, 100, 0)};
+  for (const Eigen::Vector3d& q : queries) {
+    for (size_t k : {1u, 20u, 64u}) {
+      ASSERT_EQ(index.Nearest(q, k, &found, &d2), k);
+      const auto expected = BruteForce(points, q, k);
+      // Same k-th distance; ties at the k-th may pick either point. Coordinates are stored as
+      // float: at <= 1000 mm from the origin a distance moves by < 1e-4 mm.
+      EXPECT_NEAR(std::sqrt(d2.back()), (points[expected.back()] - q).norm(), 1e-4) << q.transpose();
+      EXPECT_TRUE(std::is_sorted(d2.begin(), d2.end()));
+    }
+  }
+  std::vector<Eigen::Vector3d> few(points.begin(), points.begin() + 10);
+  const KnnIndex small(few);
+  EXPECT_EQ(small.Nearest(Eigen::Vector3d(1e4, 0, 0), 20, &found, &d2), 10u);
+}
+
 TEST(KnnIndex, EmptyCloud) {
   const KnnIndex index(std::vector<Eigen::Vector3d>{});
   std::vector<uint32_t> found;
