@@ -38,7 +38,7 @@ if [[ ! -f scan.ply ]]; then
   "$bin" simulate --cad "$model" --sensor sensor.yaml --seed 1 --out scan.ply --truth truth.json >/dev/null
 fi
 set +e
-/usr/bin/time -v "$bin" inspect --cad "$model" --scan scan.ply --tolerances tolerances.yaml --out result \
+/usr/bin/time -v "$bin" inspect --cad "$model" --scan scan.ply --tolerances tolerances.yaml --out result --report csv,json \
   >inspect.out 2>inspect.err
 code=$?
 set -e

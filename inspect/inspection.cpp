@@ -426,6 +426,7 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
     reg.num_points = scan.size();
     reg.message = "registration skipped: the initial pose was trusted";
     if (!options.trust_initial_pose_as_reliable) reg.flags.push_back(RegistrationFlag::kUncertainPose);
+    CI_LOG(kInfo) << reg.BriefReport();
   } else {
     reg = RunRegistration(options.registration, model, projector.index(), &projector, scan, &prog, initial_cad_from_scan);
   }
@@ -435,7 +436,6 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
     summary.message = "cancelled";
     return summary;
   }
-  CI_LOG(kInfo) << reg.BriefReport();
 
   Labelling labelling;
   SegmentationSummary seg;
@@ -446,7 +446,6 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
     points_in_cad = in_cad.points;
     seg = RunSegmentation(options.segmentation, projector, in_cad, &labelling, &prog);
     result->times.segmentation_seconds = seg.total_seconds;
-    CI_LOG(kInfo) << seg.BriefReport();
     if (seg.termination == SegmentationSummary::Termination::kCancelled || prog.IsCancelled()) {
       summary.termination = InspectionSummary::Termination::kCancelled;
       summary.message = "cancelled";

@@ -42,6 +42,64 @@ constexpr double kMinPairSine = 0.34;
 // (an edge) rather than a few spikes: try the plane hypotheses.
 constexpr double kEdgeSuspectFraction = 0.8;
 
+// LDL^T of a symmetric 6 x 6 matrix with Eigen's diagonal pivoting (its left-looking
+// algorithm and pivot choice, written out for the fixed size: Eigen's LDLT goes through its
+// dynamic-size block kernels and was a fifth of the local fit's instructions).
+class Ldlt6 {
+ public:
+  explicit Ldlt6(const Matrix6d& a) : m_(a) {
+    for (int k = 0; k < 6; ++k) {
+      int p = k;  // largest remaining diagonal entry (not yet updated, as in Eigen)
+      for (int i = k + 1; i < 6; ++i) {
+        if (std::abs(m_(i, i)) > std::abs(m_(p, p))) p = i;
+      }
+      perm_[k] = p;
+      if (p != k) {  // swap rows and columns k and p of the lower triangle
+        for (int j = 0; j < k; ++j) std::swap(m_(k, j), m_(p, j));
+        for (int i = p + 1; i < 6; ++i) std::swap(m_(i, k), m_(i, p));
+        std::swap(m_(k, k), m_(p, p));
+        for (int i = k + 1; i < p; ++i) std::swap(m_(i, k), m_(p, i));
+      }
+      double t[6];
+      for (int j = 0; j < k; ++j) t[j] = m_(j, j) * m_(k, j);
+      for (int j = 0; j < k; ++j) m_(k, k) -= m_(k, j) * t[j];
+      for (int i = k + 1; i < 6; ++i) {
+        for (int j = 0; j < k; ++j) m_(i, k) -= m_(i, j) * t[j];
+      }
+      const double d = m_(k, k);
+      if (d != 0.0) {
+        for (int i = k + 1; i < 6; ++i) m_(i, k) /= d;
+      }
+    }
+  }
+  Vector6d AbsPivots() const { return m_.diagonal().cwiseAbs(); }
+  // Solves A x = b (columns of b), a zero pivot's component set to zero as Eigen does.
+  template <int N>
+  Eigen::Matrix<double, 6, N> Solve(const Eigen::Matrix<double, 6, N>& b) const {
+    Eigen::Matrix<double, 6, N> x = b;
+    for (int k = 0; k < 6; ++k) x.row(k).swap(x.row(perm_[k]));
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < i; ++j) x.row(i) -= m_(i, j) * x.row(j);
+    }
+    for (int i = 0; i < 6; ++i) {
+      if (std::abs(m_(i, i)) > std::numeric_limits<double>::min()) {
+        x.row(i) /= m_(i, i);
+      } else {
+        x.row(i).setZero();
+      }
+    }
+    for (int i = 5; i >= 0; --i) {
+      for (int j = i + 1; j < 6; ++j) x.row(i) -= m_(j, i) * x.row(j);
+    }
+    for (int k = 5; k >= 0; --k) x.row(k).swap(x.row(perm_[k]));
+    return x;
+  }
+
+ private:
+  Matrix6d m_;  // strict lower triangle: L; diagonal: D
+  int perm_[6] = {0, 1, 2, 3, 4, 5};
+};
+
 // One least-squares fit of w = eta(u, v) in the PCA frame of the masked points.
 struct QuadricFit {
   bool plane_only = false;
@@ -117,10 +175,10 @@ bool FitMasked(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
   fit->a.setZero();
   fit->normal = normal;
   if (m >= 6) {
-    const Eigen::LDLT<Matrix6d> ldlt(normal);
-    const Vector6d pivots = ldlt.vectorD().cwiseAbs();
-    if (ldlt.info() == Eigen::Success && pivots.minCoeff() > kMinPivotRatio * pivots.maxCoeff()) {
-      fit->a = ldlt.solve(rhs);
+    const Ldlt6 ldlt(normal);
+    const Vector6d pivots = ldlt.AbsPivots();
+    if (pivots.allFinite() && pivots.minCoeff() > kMinPivotRatio * pivots.maxCoeff()) {
+      fit->a = ldlt.Solve<1>(rhs);
       fit->plane_only = false;
     }
   }
@@ -451,7 +509,7 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
     jacobian(0, j) = (moved.gaussian_curvature - diff.gaussian_curvature) / step;
     jacobian(1, j) = (flip * moved.mean_curvature - diff.mean_curvature) / step;
   }
-  const Eigen::Matrix<double, 6, 2> solved = Eigen::LDLT<Matrix6d>(fit.normal).solve(jacobian.transpose());
+  const Eigen::Matrix<double, 6, 2> solved = Ldlt6(fit.normal).Solve<2>(jacobian.transpose());
   const Eigen::Matrix2d cov = s2 * jacobian * solved;
   out.gaussian_curvature_sigma = std::sqrt(std::max(0.0, cov(0, 0)));
   out.mean_curvature_sigma = std::sqrt(std::max(0.0, cov(1, 1)));
