@@ -92,6 +92,10 @@ void BM_Ours(benchmark::State& state, CoarseAlignmentMode mode) {
   state.counters["inlier_fraction"] = s.inlier_fraction;
   state.counters["sigma_rot_deg"] = s.rotation_sigma_deg;
   state.counters["sigma_trans_mm"] = s.translation_sigma_mm;
+  state.counters["lmeds_s"] = s.lmeds_seconds;
+  state.counters["refine_s"] = s.refine_seconds;
+  state.counters["coarse_s"] = s.coarse_seconds;
+  state.counters["finish_s"] = s.finish_seconds;
 }
 BENCHMARK_CAPTURE(BM_Ours, lmeds_icp_coarse_never, CoarseAlignmentMode::kNever)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Ours, lmeds_icp_coarse_auto, CoarseAlignmentMode::kAuto)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();

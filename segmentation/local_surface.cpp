@@ -478,6 +478,22 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
     }
   }
 
+  // 4. Still suspect (steep walls seen at grazing incidence: few scan lines among speckle a
+  // fraction of a mm off the surface, where shrinking alone ends on a handful of points that
+  // fit too well): one growth step from the chosen fit - every neighbour within the admit band
+  // of it, refit, shrink with the sensor's band - kept when it costs less.
+  if (Suspect(fit, num_finite, sigma)) {
+    thread_local std::vector<double> r;
+    Residuals(p, q, fit, &r);
+    grown.resize(q.size());
+    for (size_t i = 0; i < q.size(); ++i) grown[i] = finite[i] && std::abs(r[i]) <= admit * band;
+    QuadricFit regrown;
+    if (FitMasked(p, q, grown, sigma, &regrown)) {
+      Shrink(p, q, options, band, &grown, &regrown);
+      if (Cost(p, q, finite, regrown, band, sigma) < Cost(p, q, finite, fit, band, sigma)) fit = regrown;
+    }
+  }
+
   const SurfaceDifferential diff = DifferentialAt(p, fit, fit.a);
   out.normal = diff.normal;
   out.neighbours_used = fit.used;

@@ -1,6 +1,6 @@
-// The issue's accuracy figures against the simulator's truth: the demo part (fixtures/demo,
-// five rotary-table views, sigma 0.025 mm, 30 % outliers) and a real multi-face IGES model
-// from ../shared/realdata simulated here.
+// The issue's accuracy figures against the simulator's truth on the demo part (fixtures/demo,
+// five rotary-table views, sigma 0.025 mm, 30 % outliers); real models from ../shared/realdata
+// in labelling_real_test.cpp.
 #include <cmath>
 
 #include "acquisition/scan_io.h"
@@ -8,59 +8,11 @@
 #include "acquisition/truth_io.h"
 #include "cad/cad_reader.h"
 #include "segmentation/labelling.h"
-#include "tests/segmentation/test_parts.h"
+#include "tests/segmentation/labelling_figures.h"
 #include "tests/testing/testing.h"
 
 namespace cadinspect {
 namespace {
-
-struct Figures {
-  double interior_correct = 0.0, all_correct = 0.0, mislabelled = 0.0, outliers_rejected = 0.0;
-  int surface = 0, interior = 0, outliers = 0;
-};
-
-// interior_mm: "farther than 3 neighbourhood radii from any face boundary", measured from
-// the true foot point to the nearest other face.
-Figures Measure(const CadProjector& projector, const ScanTruth& truth, const Labelling& labelling,
-                double interior_mm) {
-  testing::SampledCloud cloud;
-  std::vector<Eigen::Vector3d> feet;
-  for (const PointTruth& t : truth.points) {
-    cloud.true_face.push_back(t.face_id);
-    cloud.boundary_distance.push_back(std::numeric_limits<double>::infinity());
-    feet.push_back(t.face_id > 0 ? t.foot_in_cad : Eigen::Vector3d::Zero());
-  }
-  testing::ComputeBoundaryDistances(projector, feet, interior_mm + 1.0, &cloud);
-  Figures f;
-  int interior_ok = 0, all_ok = 0, wrong = 0, rejected = 0;
-  for (size_t i = 0; i < truth.points.size(); ++i) {
-    const int face = labelling.labels[i].face_id;
-    const int truth_face = truth.points[i].face_id;
-    if (truth_face == 0) {
-      ++f.outliers;
-      rejected += face == 0;
-      continue;
-    }
-    ++f.surface;
-    all_ok += face == truth_face;
-    wrong += face != 0 && face != truth_face;
-    if (cloud.boundary_distance[i] > interior_mm) {
-      ++f.interior;
-      interior_ok += face == truth_face;
-    }
-  }
-  f.interior_correct = static_cast<double>(interior_ok) / std::max(1, f.interior);
-  f.all_correct = static_cast<double>(all_ok) / std::max(1, f.surface);
-  f.mislabelled = static_cast<double>(wrong) / std::max(1, f.surface);
-  f.outliers_rejected = f.outliers ? static_cast<double>(rejected) / f.outliers : 1.0;
-  return f;
-}
-
-void Report(const char* name, const Figures& f) {
-  std::printf("%s: interior %.4f (%d), all %.4f (%d), mislabelled %.4f, outliers rejected %.4f (%d)\n",
-              name, f.interior_correct, f.interior, f.all_correct, f.surface, f.mislabelled,
-              f.outliers_rejected, f.outliers);
-}
 
 TEST(LabellingDemo, NoisyDemoScanMeetsTheIssueAccuracy) {
   CadModel model;
@@ -86,8 +38,8 @@ TEST(LabellingDemo, NoisyDemoScanMeetsTheIssueAccuracy) {
   // Neighbourhood radius of k = 30 at the scan's sampling: profiles 1.5 mm apart, 0.3 mm
   // along a profile, five overlapping views: ~1.5 mm; it scales as sqrt(k). 3 radii.
   const double interior_mm = 3.0 * 1.5 * std::sqrt(options.neighbours / 30.0);
-  const Figures f = Measure(*projector, truth, labelling, interior_mm);
-  Report("demo", f);
+  const testing::LabellingFigures f = testing::MeasureLabelling(model, truth, labelling, interior_mm);
+  testing::ReportLabelling("demo", f);
   EXPECT_GE(f.interior_correct, 0.995);
   EXPECT_GE(f.all_correct, 0.97);
   EXPECT_LE(f.mislabelled, 0.003);
