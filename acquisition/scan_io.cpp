@@ -94,7 +94,10 @@ void ScanBuilder::Finish(const std::string& path, int64_t rows, int64_t cols, Sc
   }
   size_t kept = 0;
   for (size_t i = 0; i < n_; ++i) {
-    if (!s.points[i].allFinite()) continue;
+    if (!s.points[i].allFinite()) {
+      if (info) info->dropped_indices.push_back(i);
+      continue;
+    }
     if (kept != i) {
       s.points[kept] = s.points[i];
       if (!s.normals.empty()) s.normals[kept] = s.normals[i];

@@ -14,7 +14,7 @@
 // line whose words match the column count is taken as the header ("//X,Y,Z,Nx,Ny,Nz").
 //
 // NaN/Inf coordinates. An unorganised cloud drops every point with a non-finite coordinate
-// and reports the count in ScanReadInfo::dropped_non_finite (and logs it). An organised grid
+// and reports the count and their file positions in ScanReadInfo (and logs it). An organised grid
 // (PCD HEIGHT > 1, or a PLY with "obj_info num_rows R" and "obj_info num_cols C" where
 // R * C == vertex count) keeps them as invalid cells, so rows * cols == #P still holds.
 // Non-numeric tokens are an error naming the line.
@@ -24,6 +24,7 @@
 // origin of every point.
 
 #include <string>
+#include <vector>
 
 #include "acquisition/scan.h"
 #include "common/status.h"
@@ -41,6 +42,9 @@ struct ScanReadOptions {
 struct ScanReadInfo {
   std::string format;
   size_t dropped_non_finite = 0;  // unorganised points dropped for NaN/Inf coordinates
+  // Their positions in the file (0-based, ascending): the file's point i is the scan's point
+  // i - (number of entries < i) when i is not listed.
+  std::vector<size_t> dropped_indices;
   size_t bytes = 0;               // file size
 };
 

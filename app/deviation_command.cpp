@@ -2,14 +2,17 @@
 // CAD surfaces (issue 3) — CloudCompare's cloud-to-mesh distance, against the true NURBS.
 //
 // dev.csv: header "index,face_id,signed_distance_mm,foot_x,foot_y,foot_z,u,v", then one row
-// per point of the scan in file order (index 0-based). A point with no face within
-// --max-distance (or a NaN cell of an organised scan) gets face_id 0 and empty fields.
-// Distances and feet are printed to 1e-9 mm, (u, v) to 12 significant digits.
+// per point of the scan file in file order (index: the point's 0-based position in the
+// file). A point with no face within --max-distance, or with NaN/Inf coordinates (which the
+// reader drops from an unorganised cloud: ScanReadInfo::dropped_indices puts their rows
+// back), gets face_id 0 and empty fields. Distances and feet are printed to 1e-9 mm, (u, v)
+// to 12 significant digits.
 
 #include <CLI/CLI.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -21,6 +24,7 @@
 #include "cad/cad_reader.h"
 #include "cad/projection.h"
 #include "common/atomic_file.h"
+#include "common/file_parse.h"
 
 namespace cadinspect {
 namespace {
@@ -90,38 +94,54 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
   Status status = ReadCadModel(cad_path, cad_options, &model, &cad_summary);
   if (!status.ok()) return FailCommand(kName, status);
   for (const std::string& w : cad_summary.warnings) PrintError(kName, "warning: " + w);
+  const auto t1 = std::chrono::steady_clock::now();
   Scan scan;
   ScanReadInfo scan_info;
   status = ReadScan(scan_path, scan_options, &scan, &scan_info);
   if (!status.ok()) return FailCommand(kName, status);
-  if (scan_info.dropped_non_finite > 0) {
-    // The reader drops NaN points of unorganised clouds, so file positions are lost.
-    PrintError(kName, "warning: " + scan_path + ": " + std::to_string(scan_info.dropped_non_finite) +
-                          " points with NaN/Inf coordinates were dropped; index counts the remaining points");
-  }
-  const auto t1 = std::chrono::steady_clock::now();
+  const std::vector<size_t>& dropped = scan_info.dropped_indices;  // file rows without a point
+  const auto t2 = std::chrono::steady_clock::now();
 
   const std::unique_ptr<CadProjector> projector = CadProjector::Build(model, ProjectionOptions(), &status);
   if (!projector) return FailCommand(kName, status);
   std::vector<SurfaceProjection> results;
+  // ~100 MB for a million points: on huge pages, or 4 KiB page faults cost a large part of
+  // the projection (ProjectBatch's resize is the first touch).
+  results.reserve(scan.size());
+  AdviseHugePages(results.data(), scan.size() * sizeof(SurfaceProjection));
   projector->ProjectBatch(scan.points, limit_mm, &results);
-  const auto t2 = std::chrono::steady_clock::now();
+  const auto t3 = std::chrono::steady_clock::now();
 
-  // Rows formatted in parallel blocks, written in order.
-  constexpr size_t kBlock = 16384;
-  std::vector<std::string> blocks((results.size() + kBlock - 1) / kBlock);
-  tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t b) {
-    std::string& text = blocks[b];
-    text.reserve(kBlock * 96);
-    for (size_t k = b * kBlock; k < std::min(results.size(), (b + 1) * kBlock); ++k) AppendRow(&text, k, results[k]);
-  });
+  // Row r is the file's point r: the scan's point r - (dropped rows before r), or a dropped
+  // one. Rows are formatted in parallel blocks and written in order, a round of blocks at a
+  // time, reusing the blocks' buffers (bounded memory, no fresh pages per row).
   AtomicFile file(out_path);
   if (!file.is_open()) return FailCommand(kName, Status::InvalidInput(out_path + ": cannot create the output file"));
   file.stream() << "index,face_id,signed_distance_mm,foot_x,foot_y,foot_z,u,v\n";
-  for (const std::string& text : blocks) file.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+  const size_t rows = results.size() + dropped.size();
+  constexpr size_t kBlock = 8192, kBlocksPerRound = 8;
+  std::vector<std::string> blocks(kBlocksPerRound);
+  for (size_t round = 0; round < rows; round += kBlock * kBlocksPerRound) {
+    const size_t count = std::min(kBlocksPerRound, (rows - round + kBlock - 1) / kBlock);
+    tbb::parallel_for(size_t{0}, count, [&](size_t b) {
+      std::string& text = blocks[b];
+      text.clear();
+      const size_t first = round + b * kBlock, last = std::min(rows, first + kBlock);
+      size_t skipped = static_cast<size_t>(std::lower_bound(dropped.begin(), dropped.end(), first) - dropped.begin());
+      for (size_t r = first; r < last; ++r) {
+        if (skipped < dropped.size() && dropped[skipped] == r) {
+          AppendRow(&text, r, SurfaceProjection());
+          ++skipped;
+        } else {
+          AppendRow(&text, r, results[r - skipped]);
+        }
+      }
+    });
+    for (size_t b = 0; b < count; ++b) file.stream().write(blocks[b].data(), static_cast<std::streamsize>(blocks[b].size()));
+  }
   status = file.Commit();
   if (!status.ok()) return FailCommand(kName, status);
-  const auto t3 = std::chrono::steady_clock::now();
+  const auto t4 = std::chrono::steady_clock::now();
 
   size_t on_face = 0, inexact = 0;
   double max_abs = 0.0;
@@ -132,10 +152,11 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
     max_abs = std::max(max_abs, std::abs(r.signed_distance_mm));
   }
   auto seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  std::cout << "deviation: " << scan.size() << " points, " << on_face << " on " << model.faces.size()
-            << " faces (" << inexact << " from the tessellation only), max |d| " << max_abs << " mm; read "
-            << seconds(t0, t1) << " s, project " << seconds(t1, t2) << " s, write " << seconds(t2, t3)
-            << " s -> " << out_path << "\n";
+  std::cout << "deviation: " << rows << " points, " << on_face << " on " << model.faces.size() << " faces ("
+            << inexact << " from the tessellation only";
+  if (!dropped.empty()) std::cout << ", " << dropped.size() << " with NaN/Inf coordinates";
+  std::cout << "), max |d| " << max_abs << " mm; read CAD " << seconds(t0, t1) << " s, scan " << seconds(t1, t2)
+            << " s, project " << seconds(t2, t3) << " s, write " << seconds(t3, t4) << " s -> " << out_path << "\n";
   return 0;
 }
 

@@ -1,9 +1,15 @@
 # Benchmarks: built with the project, never run as tests. Figures go to bench/README.md.
 
-# Closest point, projection and index build speed vs OpenCASCADE (issue 3).
+# Closest point, projection and index build speed vs OpenCASCADE, and vs Open3D's
+# RaycastingScene when Debian's libopen3d-dev is found (benchmark only) (issue 3).
 add_executable(bench_cad_queries bench_cad_queries.cpp)
 target_link_libraries(bench_cad_queries PRIVATE cadinspect::cad cadinspect_occt benchmark::benchmark TBB::tbb)
 target_compile_definitions(bench_cad_queries PRIVATE CADINSPECT_DEFAULT_SHARED_DIR="${CADINSPECT_SHARED_DIR}")
+find_package(Open3D QUIET)
+if(Open3D_FOUND)
+  target_link_libraries(bench_cad_queries PRIVATE Open3D::Open3D)
+  target_compile_definitions(bench_cad_queries PRIVATE CADINSPECT_HAVE_OPEN3D)
+endif()
 
 # Scan file read/write speed: 5 M points, binary/ascii PLY and XYZ (issue 2).
 add_executable(bench_io bench_io.cpp)

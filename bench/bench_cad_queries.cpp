@@ -1,7 +1,8 @@
 // Speed of the geometric inner loop (issue 3): closest point on the tessellation, exact
 // point-to-NURBS projection after the seed, index build, side by side with OpenCASCADE's
 // GeomAPI_ProjectPointOnSurf (default and tree/MIN) and ShapeAnalysis_Surface::NextValueOfUV
-// (hinted with our seed) on the same points and the same NURBS surfaces.
+// (hinted with our seed) on the same points and the same NURBS surfaces, and the closest
+// point on the tessellation side by side with Open3D's RaycastingScene when built with it.
 //
 // Model: NIST CTC-02 (664 faces) from ../shared/realdata when ReadCadModel reads it, else a
 // 58-face part built from exact analytic and B-spline faces, tessellated to ~150 k triangles.
@@ -23,6 +24,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+
+#ifdef CADINSPECT_HAVE_OPEN3D
+#include <open3d/core/Tensor.h>
+#include <open3d/t/geometry/RaycastingScene.h>
+#endif
 
 #include "cad/analytic_faces.h"
 #include "cad/cad_reader.h"
@@ -195,7 +201,68 @@ void BM_ClosestPointBatch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * d.points.size());
   SetPerCore(state, cpu0, static_cast<double>(state.iterations() * d.points.size()));
 }
-BENCHMARK(BM_ClosestPointBatch)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_ClosestPointBatch)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
+
+// The Morton sort every batch query starts with (part of BM_ClosestPointBatch's time).
+void BM_SpatialOrder(benchmark::State& state) {
+  const BenchData& d = Data();
+  const double cpu0 = ProcessCpuSeconds();
+  for (auto _ : state) benchmark::DoNotOptimize(SpatialOrder(d.points).data());
+  state.SetItemsProcessed(state.iterations() * d.points.size());
+  SetPerCore(state, cpu0, static_cast<double>(state.iterations() * d.points.size()));
+}
+BENCHMARK(BM_SpatialOrder)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
+
+#ifdef CADINSPECT_HAVE_OPEN3D
+// Open3D's RaycastingScene::ComputeClosestPoints (Embree 3 point queries in float32, all
+// cores) on the same triangles and points as BM_ClosestPointBatch/0; Arg 1: the points
+// handed over in our SpatialOrder (its cache locality, sort not timed). Counters: its scene
+// build (first query included, where it commits the BVH), the largest difference of its
+// distances from ours and the share of points where that exceeds 1 um (float32 arithmetic
+// on long thin facets, e.g. the 300 mm cylinder strips of NIST CTC-02).
+void BM_Open3dClosestPoints(benchmark::State& state) {
+  namespace o3c = open3d::core;
+  const BenchData& d = Data();
+  const Mesh& mesh = d.model.mesh;
+  std::vector<float> vertices, queries;
+  std::vector<uint32_t> triangles;
+  for (const Eigen::Vector3d& v : mesh.vertices)
+    for (int k = 0; k < 3; ++k) vertices.push_back(static_cast<float>(v[k]));
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) triangles.push_back(static_cast<uint32_t>(t[k]));
+  const std::vector<uint32_t> order = state.range(0) ? SpatialOrder(d.points) : std::vector<uint32_t>();
+  for (size_t j = 0; j < d.points.size(); ++j)
+    for (int k = 0; k < 3; ++k) queries.push_back(static_cast<float>(d.points[order.empty() ? j : order[j]][k]));
+  const o3c::Tensor vertex_tensor(vertices, {static_cast<int64_t>(mesh.vertices.size()), 3}, o3c::Float32);
+  const o3c::Tensor triangle_tensor(triangles, {static_cast<int64_t>(mesh.triangles.size()), 3}, o3c::UInt32);
+  const o3c::Tensor query_tensor(queries, {static_cast<int64_t>(d.points.size()), 3}, o3c::Float32);
+  const auto t0 = std::chrono::steady_clock::now();
+  open3d::t::geometry::RaycastingScene scene;
+  scene.AddTriangles(vertex_tensor, triangle_tensor);
+  scene.ComputeClosestPoints(query_tensor.Slice(0, 0, 1));
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::unordered_map<std::string, o3c::Tensor> result;
+  const double cpu0 = ProcessCpuSeconds();
+  for (auto _ : state) result = scene.ComputeClosestPoints(query_tensor);
+  state.SetItemsProcessed(state.iterations() * d.points.size());
+  SetPerCore(state, cpu0, static_cast<double>(state.iterations() * d.points.size()));
+  // d.seeds holds our answers for these points (BenchData).
+  const float* feet = result["points"].Contiguous().GetDataPtr<float>();
+  double max_diff = 0.0;
+  size_t off = 0;
+  for (size_t j = 0; j < d.points.size(); ++j) {
+    const size_t k = order.empty() ? j : order[j];
+    const Eigen::Vector3d foot(feet[3 * j], feet[3 * j + 1], feet[3 * j + 2]);
+    const double diff = std::abs((foot - d.points[k]).norm() - d.seeds[k].distance);
+    max_diff = std::max(max_diff, diff);
+    off += diff > 1e-3;
+  }
+  state.counters["build_s"] = build_s;
+  state.counters["max_|d-ours|_mm"] = max_diff;
+  state.counters["off_by_1um_%"] = 100.0 * static_cast<double>(off) / static_cast<double>(d.points.size());
+}
+BENCHMARK(BM_Open3dClosestPoints)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+#endif
 
 // Exact projection from the tessellation seed (seed query excluded), all cores.
 void BM_ProjectAfterSeed(benchmark::State& state) {

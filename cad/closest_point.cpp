@@ -3,12 +3,12 @@
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "common/logging.h"
 
@@ -66,20 +66,29 @@ Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Ve
 
 namespace {
 
-// The Embree scene and our double-precision mesh (named outside MeshIndex so the point-query
-// callbacks below can use it).
-// A triangle's vertices and bounding sphere, packed for the point-query callback (one cache
-// friendly read instead of three indirect vertex loads).
+// A triangle's vertices, packed for the point-query callback (one cache-friendly read
+// instead of three indirect vertex loads).
 struct PackedTriangle {
   Eigen::Vector3d a, b, c;
-  Eigen::Vector3d centre;
-  double radius;
   int face_id;
 };
 
+// A slab disc that contains a triangle, for a cheap lower bound on its distance: the
+// triangle lies within height_mm of the plane through centre with unit normal, and within
+// radius of centre along the plane. One cache line, read before the vertices.
+struct alignas(64) TriangleBound {
+  Eigen::Vector3d centre;
+  Eigen::Vector3d normal;  // zero for a (near-)degenerate triangle: the bound is a sphere
+  double radius;           // mm, grown by the rounding margin
+  double height_mm;        // half thickness of the slab, mm, grown by the rounding margin
+};
+
+// The Embree scene and our double-precision mesh (named outside MeshIndex so the point-query
+// callbacks below can use it).
 struct EmbreeIndex {
   const Mesh& mesh;
   std::vector<PackedTriangle> packed;
+  std::vector<TriangleBound> bounds;
   // First search radius of an unbounded Closest(): twice the median edge length. Points near
   // the surface (the usual query) are answered by this small search; the rest searches again
   // without a bound.
@@ -112,11 +121,23 @@ struct EmbreeIndex {
                                          : std::numeric_limits<float>::infinity();
     return query;
   }
-  // True when triangle prim cannot come closer to p than limit (bounding-sphere test).
+  // True when triangle prim is certainly farther from p than limit: the distance from p to
+  // its slab disc, sqrt(max(0, |h| - height)^2 + max(0, in-plane offset - radius)^2), is a
+  // lower bound of the triangle's distance. This test rounds by a few ulps of the
+  // coordinates and of the distance: covered by the margins grown into radius and height_mm
+  // (1e-12 of the coordinates' magnitude) and by 1e-12 of limit, so that a triangle that
+  // could win is never refused.
   bool FartherThan(unsigned int prim, const Eigen::Vector3d& p, double limit) const {
-    const PackedTriangle& t = packed[prim];
-    const double reach = t.radius + limit;
-    return (p - t.centre).squaredNorm() > reach * reach;
+    const TriangleBound& t = bounds[prim];
+    const Eigen::Vector3d pc = p - t.centre;
+    const double h = t.normal.dot(pc);
+    const double over = std::max(0.0, std::abs(h) - t.height_mm);
+    const double limit2 = (1.0 + 1e-12) * (1.0 + 1e-12) * limit * limit;
+    if (over * over > limit2) return true;  // the slab alone, without a square root
+    const double offset2 = (pc - h * t.normal).squaredNorm();
+    if (offset2 <= t.radius * t.radius) return false;
+    const double along = std::sqrt(offset2) - t.radius;
+    return over * over + along * along > limit2;
   }
   ClosestPointHit HitOn(unsigned int prim, const Eigen::Vector3d& p) const {
     const PackedTriangle& t = packed[prim];
@@ -129,20 +150,38 @@ struct EmbreeIndex {
   }
 };
 
+// A nearest-point search: the answer is the triangle of least squared distance (in double),
+// the lowest triangle index on an exact tie, so that it depends neither on the traversal
+// order nor on the hint. Candidates are compared by squared distance; the square root is
+// taken only when one wins.
 struct ClosestQuery {
   const EmbreeIndex* impl;
   Eigen::Vector3d p;
-  double max_distance_mm;
+  double slack_mm;         // EmbreeIndex::Slack(p)
+  double max_distance_mm;  // candidates farther than this are refused
   ClosestPointHit best;
+  double best_distance2 = std::numeric_limits<double>::infinity();
+
+  bool Offer(unsigned int prim) {
+    const PackedTriangle& t = impl->packed[prim];
+    Eigen::Vector3d barycentric;
+    const Eigen::Vector3d x = ClosestPointOnTriangle(p, t.a, t.b, t.c, &barycentric);
+    const double d2 = (x - p).squaredNorm();
+    if (!(d2 < best_distance2 || (d2 == best_distance2 && static_cast<int>(prim) < best.triangle))) return false;
+    const double d = std::sqrt(d2);
+    if (d > max_distance_mm) return false;
+    best = {static_cast<int>(prim), t.face_id, x, barycentric, d};
+    best_distance2 = d2;
+    return true;
+  }
 };
 
 bool ClosestCallback(RTCPointQueryFunctionArguments* args) {
   auto* q = static_cast<ClosestQuery*>(args->userPtr);
+  if (static_cast<int>(args->primID) == q->best.triangle) return false;  // the hint, already tried
   if (q->impl->FartherThan(args->primID, q->p, std::min(q->best.distance, q->max_distance_mm))) return false;
-  const ClosestPointHit hit = q->impl->HitOn(args->primID, q->p);
-  if (hit.distance >= q->best.distance || hit.distance > q->max_distance_mm) return false;
-  q->best = hit;
-  const float radius = static_cast<float>(hit.distance + q->impl->Slack(q->p));
+  if (!q->Offer(args->primID)) return false;
+  const float radius = static_cast<float>(q->best.distance + q->slack_mm);
   if (radius < args->query->radius) {
     args->query->radius = radius;
     return true;
@@ -172,44 +211,7 @@ bool PerFaceCallback(RTCPointQueryFunctionArguments* args) {
   return false;
 }
 
-// Spreads the low 21 bits of x to every third bit (Morton encoding).
-uint64_t SpreadBits(uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
 }  // namespace
-
-std::vector<uint32_t> SpatialOrder(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::AlignedBox3d box;
-  for (const Eigen::Vector3d& p : points)
-    if (p.allFinite()) box.extend(p);
-  std::vector<std::pair<uint64_t, uint32_t>> keys(points.size());
-  const Eigen::Vector3d lo = box.isEmpty() ? Eigen::Vector3d::Zero() : box.min();
-  // 2^21 cells per axis: codes fit 63 bits.
-  Eigen::Vector3d scale = Eigen::Vector3d::Zero();
-  if (!box.isEmpty()) scale = (double((1 << 21) - 1) / box.sizes().array().max(1e-300)).matrix();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t k = r.begin(); k != r.end(); ++k) {
-      uint64_t code = ~uint64_t{0};
-      if (points[k].allFinite()) {
-        const Eigen::Vector3d q = (points[k] - lo).cwiseProduct(scale);
-        code = SpreadBits(static_cast<uint64_t>(q.x())) | SpreadBits(static_cast<uint64_t>(q.y())) << 1 |
-               SpreadBits(static_cast<uint64_t>(q.z())) << 2;
-      }
-      keys[k] = {code, static_cast<uint32_t>(k)};
-    }
-  });
-  tbb::parallel_sort(keys.begin(), keys.end());
-  std::vector<uint32_t> order(points.size());
-  for (size_t k = 0; k < keys.size(); ++k) order[k] = keys[k].second;
-  return order;
-}
 
 struct MeshIndex::Impl : EmbreeIndex {
   using EmbreeIndex::EmbreeIndex;
@@ -250,21 +252,42 @@ std::unique_ptr<MeshIndex> MeshIndex::Build(const Mesh& mesh, Status* status) {
   for (const Eigen::Vector3d& v : mesh.vertices)
     impl->radius_mm = std::max(impl->radius_mm, (v - impl->centre).norm());
   impl->packed.resize(mesh.triangles.size());
-  std::vector<double> edges;
-  edges.reserve(mesh.triangles.size());
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Eigen::Vector3i& tri = mesh.triangles[t];
-    PackedTriangle& pt = impl->packed[t];
-    pt.a = mesh.vertices[tri[0]];
-    pt.b = mesh.vertices[tri[1]];
-    pt.c = mesh.vertices[tri[2]];
-    pt.centre = (pt.a + pt.b + pt.c) / 3.0;
-    // Grown by 1e-12 relative so that rounding never culls the true nearest triangle.
-    pt.radius = std::max({(pt.a - pt.centre).norm(), (pt.b - pt.centre).norm(), (pt.c - pt.centre).norm()}) *
-                    (1.0 + 1e-12) + 1e-12 * impl->radius_mm;
-    pt.face_id = mesh.triangle_face_id.empty() ? 0 : mesh.triangle_face_id[t];
-    edges.push_back((pt.b - pt.a).norm());
-  }
+  impl->bounds.resize(mesh.triangles.size());
+  // Rounding margin of the distance bounds: 1e-12 of the coordinates' magnitude (the part's
+  // size plus its offset from the origin), some 4000 ulps, far above the few ulps the bounds'
+  // arithmetic can be off by.
+  const double margin_mm = 1e-12 * (impl->radius_mm + impl->centre.norm());
+  std::vector<double> edges(mesh.triangles.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.triangles.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t t = r.begin(); t != r.end(); ++t) {
+      const Eigen::Vector3i& tri = mesh.triangles[t];
+      PackedTriangle& pt = impl->packed[t];
+      pt.a = mesh.vertices[tri[0]];
+      pt.b = mesh.vertices[tri[1]];
+      pt.c = mesh.vertices[tri[2]];
+      pt.face_id = mesh.triangle_face_id.empty() ? 0 : mesh.triangle_face_id[t];
+      TriangleBound& bound = impl->bounds[t];
+      bound.centre = (pt.a + pt.b + pt.c) / 3.0;
+      const double radius =
+          std::max({(pt.a - bound.centre).norm(), (pt.b - bound.centre).norm(), (pt.c - bound.centre).norm()});
+      bound.radius = radius * (1.0 + 1e-12) + margin_mm;
+      // The slab's normal is that of the triangle's plane, unless the triangle is so thin that
+      // its normal is ill-conditioned (height over the longest edge below 1e-6 of that edge):
+      // then a sphere. The slab is as thick as the computed vertices are off the computed
+      // plane (twice), plus the margin.
+      const Eigen::Vector3d cross = (pt.b - pt.a).cross(pt.c - pt.a);
+      const double longest = std::max({(pt.b - pt.a).norm(), (pt.c - pt.a).norm(), (pt.c - pt.b).norm()});
+      bound.normal = Eigen::Vector3d::Zero();
+      bound.height_mm = 0.0;
+      if (cross.norm() > 1e-6 * longest * longest) {
+        bound.normal = cross.normalized();
+        for (const Eigen::Vector3d* v : {&pt.a, &pt.b, &pt.c})
+          bound.height_mm = std::max(bound.height_mm, std::abs(bound.normal.dot(*v - bound.centre)));
+      }
+      bound.height_mm = 2.0 * bound.height_mm + margin_mm;
+      edges[t] = (pt.b - pt.a).norm();
+    }
+  });
   std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
   impl->first_radius_mm = 2.0 * edges[edges.size() / 2];
 
@@ -310,18 +333,23 @@ std::unique_ptr<MeshIndex> MeshIndex::Build(const Mesh& mesh, Status* status) {
 
 const Mesh& MeshIndex::mesh() const { return impl_->mesh; }
 
-ClosestPointHit MeshIndex::Closest(const Eigen::Vector3d& p, double max_distance_mm) const {
+ClosestPointHit MeshIndex::Closest(const Eigen::Vector3d& p, double max_distance_mm, int hint_triangle) const {
   if (!p.allFinite() || !(max_distance_mm >= 0.0)) return {};
+  ClosestQuery query{impl_.get(), p, impl_->Slack(p), max_distance_mm, {}};
+  // The hint's distance is an upper bound of the answer's.
+  if (hint_triangle >= 0 && static_cast<size_t>(hint_triangle) < impl_->packed.size())
+    query.Offer(static_cast<unsigned int>(hint_triangle));
+  const double bound = std::min(max_distance_mm, query.best.distance);
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
   // A small first search when the bound is large: whatever it finds is the global minimum.
-  const double first = std::min(max_distance_mm, impl_->first_radius_mm);
-  ClosestQuery query{impl_.get(), p, first, {}};
+  const double first = std::min(bound, impl_->first_radius_mm);
+  query.max_distance_mm = first;
   RTCPointQuery rtc_query = impl_->MakeQuery(p, first);
   rtcPointQuery(impl_->scene, &rtc_query, &context, ClosestCallback, &query);
-  if (query.best.found() || first >= max_distance_mm) return query.best;
-  query.max_distance_mm = max_distance_mm;
-  rtc_query = impl_->MakeQuery(p, max_distance_mm);
+  if (query.best.distance <= first || first >= bound) return query.best;
+  query.max_distance_mm = bound;
+  rtc_query = impl_->MakeQuery(p, bound);
   rtcPointQuery(impl_->scene, &rtc_query, &context, ClosestCallback, &query);
   return query.best;
 }
@@ -330,10 +358,24 @@ void MeshIndex::ClosestBatch(const std::vector<Eigen::Vector3d>& points, double 
                              std::vector<ClosestPointHit>* out) const {
   out->resize(points.size());
   const std::vector<uint32_t> order = SpatialOrder(points);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 512),
+  // In spatial order the points and their answers are random accesses: gathered and
+  // scattered block by block, in tight loops whose cache misses overlap, instead of one miss
+  // stalling each query.
+  constexpr size_t kBlock = 256;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 4 * kBlock),
                     [&](const tbb::blocked_range<size_t>& range) {
-                      for (size_t k = range.begin(); k != range.end(); ++k)
-                        (*out)[order[k]] = Closest(points[order[k]], max_distance_mm);
+                      Eigen::Vector3d block_points[kBlock];
+                      ClosestPointHit block_hits[kBlock];
+                      int hint = -1;  // the previous answer: a neighbour's nearest triangle
+                      for (size_t begin = range.begin(); begin < range.end(); begin += kBlock) {
+                        const size_t count = std::min(kBlock, range.end() - begin);
+                        for (size_t k = 0; k < count; ++k) block_points[k] = points[order[begin + k]];
+                        for (size_t k = 0; k < count; ++k) {
+                          block_hits[k] = Closest(block_points[k], max_distance_mm, hint);
+                          if (block_hits[k].found()) hint = block_hits[k].triangle;
+                        }
+                        for (size_t k = 0; k < count; ++k) (*out)[order[begin + k]] = block_hits[k];
+                      }
                     });
 }
 

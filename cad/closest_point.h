@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cad/mesh.h"
+#include "cad/spatial_order.h"
 #include "common/status.h"
 
 namespace cadinspect {
@@ -36,21 +37,22 @@ Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Ve
                                        const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                                        Eigen::Vector3d* barycentric);
 
-// Indices of points in Morton (Z-curve) order of their position in the points' bounding box
-// (non-finite points last): batch queries run in this order so that consecutive queries touch
-// the same part of the acceleration structure and surfaces (cache locality).
-std::vector<uint32_t> SpatialOrder(const std::vector<Eigen::Vector3d>& points);
-
 class MeshIndex {
  public:
   // Builds the acceleration structure; the mesh must outlive the index.
   static std::unique_ptr<MeshIndex> Build(const Mesh& mesh, Status* status);
   ~MeshIndex();
 
-  // Closest point on the mesh within max_distance_mm (inf: anywhere).
-  ClosestPointHit Closest(const Eigen::Vector3d& p, double max_distance_mm =
-                              std::numeric_limits<double>::infinity()) const;
-  // Batch form, parallel over all cores; out is resized to points.size().
+  // Closest point on the mesh within max_distance_mm (inf: anywhere). The answer is the
+  // triangle of least distance (computed in double), the lowest triangle index on an exact
+  // tie, so it depends neither on the traversal order nor on hint_triangle: a triangle likely
+  // to be near p (e.g. the previous query's answer for a nearby point, -1: none), whose
+  // distance bounds the search and makes it cheaper.
+  ClosestPointHit Closest(const Eigen::Vector3d& p,
+                          double max_distance_mm = std::numeric_limits<double>::infinity(),
+                          int hint_triangle = -1) const;
+  // Batch form, parallel over all cores, each query hinted with its predecessor in
+  // SpatialOrder; out is resized to points.size(). Same answers as Closest().
   void ClosestBatch(const std::vector<Eigen::Vector3d>& points, double max_distance_mm,
                     std::vector<ClosestPointHit>* out) const;
   // For every face with a triangle within radius_mm of p: that face's closest point

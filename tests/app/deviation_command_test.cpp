@@ -155,5 +155,52 @@ TEST(DeviationCommand, BadInputAndUsage) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/dev.csv"));
 }
 
+// NaN/Inf points of an unorganised scan are dropped by the reader; their rows stay, so that
+// index is still the file position. 70 000 points span more than one round of the writer's
+// blocks (8 x 8192 rows), with NaN rows at the start, at block and round boundaries, in a run
+// and at the end.
+TEST(DeviationCommand, NonFinitePointsKeepTheirRowAndIndex) {
+  const std::string dir = DataDir();
+  const std::string step = dir + "/box_with_hole.step";
+  ASSERT_TRUE(testing::WriteStep(testing::BoxWithHole(), step));
+  constexpr size_t kPoints = 70000;
+  std::vector<bool> bad(kPoints, false);
+  for (size_t k : {size_t{0}, size_t{8191}, size_t{8192}, size_t{65535}, size_t{65536}, size_t{40000},
+                   size_t{40001}, size_t{40002}, kPoints - 1})
+    bad[k] = true;
+  std::vector<double> offset(kPoints);
+  {
+    std::ofstream out(dir + "/scan.xyz");
+    out.precision(17);
+    for (size_t k = 0; k < kPoints; ++k) {
+      // Above or below the top face z = 20, away from the hole (x <= 12 < 20 - 6): the nearest
+      // face is the top one at distance |offset| (sides are >= 1 mm away, offsets < 0.9 mm).
+      const double x = testing::TestRng().Uniform(1, 12), y = testing::TestRng().Uniform(1, 29);
+      offset[k] = testing::TestRng().Uniform(-0.9, 0.9);
+      if (!bad[k]) out << x << " " << y << " " << 20 + offset[k] << "\n";
+      else if (k % 2) out << "nan " << y << " 20\n";
+      else out << x << " inf 20\n";
+    }
+  }
+  const auto r = Deviation("--cad " + step + " --scan " + dir + "/scan.xyz --out " + dir + "/dev.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr(std::to_string(kPoints) + " points"));
+  EXPECT_THAT(r.out, HasSubstr("9 with NaN/Inf coordinates"));
+  std::string header;
+  const std::vector<Row> rows = ReadCsv(dir + "/dev.csv", &header);
+  ASSERT_EQ(rows.size(), kPoints);
+  for (size_t k = 0; k < kPoints; ++k) {
+    ASSERT_EQ(rows[k].index, static_cast<long>(k));
+    if (bad[k]) {
+      EXPECT_EQ(rows[k].face_id, 0) << "row " << k;
+      EXPECT_TRUE(rows[k].distance.empty()) << "row " << k;
+      continue;
+    }
+    ASSERT_GT(rows[k].face_id, 0) << "row " << k;
+    // The plane is exact; 17 digits in the XYZ file, 1e-9 mm in the CSV: 1e-8 mm.
+    ASSERT_NEAR(std::stod(rows[k].distance), offset[k], 1e-8) << "row " << k;
+  }
+}
+
 }  // namespace
 }  // namespace cadinspect

@@ -86,6 +86,140 @@ TEST(ClosestPointTest, ClosestAgreesWithBruteForceOnARandomSoup) {
   }
 }
 
+// The answer MeshIndex promises: least squared distance computed by ClosestPointOnTriangle,
+// the lowest triangle index on an exact tie; within max_distance_mm.
+ClosestPointHit CanonicalClosest(const Mesh& mesh, const Eigen::Vector3d& p, double max_distance_mm) {
+  ClosestPointHit best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (size_t t = 0; t < mesh.num_triangles(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    Eigen::Vector3d bary;
+    const Eigen::Vector3d q = ClosestPointOnTriangle(p, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
+                                                     mesh.vertices[tri[2]], &bary);
+    const double d2 = (q - p).squaredNorm();
+    if (d2 < best_d2 && std::sqrt(d2) <= max_distance_mm) {
+      best_d2 = d2;
+      const int face = mesh.triangle_face_id.empty() ? 0 : mesh.triangle_face_id[t];
+      best = {static_cast<int>(t), face, q, bary, std::sqrt(d2)};
+    }
+  }
+  return best;
+}
+
+// Bit-identical answers: same triangle, same point, same distance.
+void ExpectSameHit(const ClosestPointHit& hit, const ClosestPointHit& truth, const std::string& where) {
+  ASSERT_EQ(hit.triangle, truth.triangle) << where << ": distance " << hit.distance << " vs " << truth.distance;
+  EXPECT_EQ(hit.face_id, truth.face_id) << where;
+  EXPECT_EQ(hit.distance, truth.distance) << where;
+  EXPECT_EQ(hit.point, truth.point) << where;
+  EXPECT_EQ(hit.barycentric, truth.barycentric) << where;
+}
+
+// A closed tessellated part (box with a spherical cap and a cylinder on top) plus slivers and
+// zero-area triangles, whose bounds degenerate to spheres; 1 mm-ish cells so that shared
+// edges and vertices give many exact ties between triangles of different faces.
+Mesh PartWithSlivers() {
+  CadModel model = MakeBoxModel({40, 30, 20}, 12);
+  AnalyticFrame frame;
+  frame.origin = {0, 0, 10};
+  AddFace(&model, MakeSphereFace(frame, 8, {0, 2 * kPi}, {0, kPi / 2}));
+  frame.origin = {-12, 0, 10};
+  AddFace(&model, MakeCylinderFace(frame, 3, {0, 2 * kPi}, {0, 6}));
+  TessellateUntrimmedFaces(&model, 24);
+  Mesh mesh = model.mesh;
+  const int face = static_cast<int>(model.faces.size()) + 1;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d a = RandomPoint(-25, 25);
+    const Eigen::Vector3d d = RandomPoint(-3, 3);
+    const int base = static_cast<int>(mesh.vertices.size());
+    mesh.vertices.push_back(a);
+    mesh.vertices.push_back(a + d);
+    // collinear, nearly collinear (1e-9 mm off the line) or a repeated vertex
+    mesh.vertices.push_back(k % 3 == 0 ? a + 0.5 * d : k % 3 == 1 ? a + 2.0 * d + Eigen::Vector3d(0, 0, 1e-9) : a);
+    mesh.triangles.emplace_back(base, base + 1, base + 2);
+    mesh.triangle_face_id.push_back(face);
+  }
+  return mesh;
+}
+
+// Batch queries, hinted and unhinted single queries all give CanonicalClosest's answer.
+void ExpectCanonicalAnswers(const Mesh& mesh) {
+  Status status;
+  const auto index = MeshIndex::Build(mesh, &status);
+  ASSERT_TRUE(index) << status.ToString();
+  // Points up to 1 mm off random triangles (the batch's case: neighbours hint each other),
+  // far points (beyond the first search radius) and exact copies of vertices and edge points.
+  const Eigen::Vector3d centre = mesh.BoundingBox().center();
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3i& tri = mesh.triangles[TestRng().UniformIndex(mesh.num_triangles())];
+    const double u = TestRng().Uniform(), v = TestRng().Uniform() * (1 - u);
+    const Eigen::Vector3d on = (1 - u - v) * mesh.vertices[tri[0]] + u * mesh.vertices[tri[1]] + v * mesh.vertices[tri[2]];
+    switch (k % 10) {
+      case 0: points.push_back(centre + RandomPoint(-80, 80)); break;
+      case 1: points.push_back(mesh.vertices[tri[k % 3]]); break;
+      case 2: points.push_back(0.5 * (mesh.vertices[tri[0]] + mesh.vertices[tri[1]]) + RandomPoint(-1, 1)); break;
+      default: points.push_back(on + RandomPoint(-1, 1)); break;
+    }
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double max_distance : {inf, 0.5}) {
+    std::vector<ClosestPointHit> batch;
+    index->ClosestBatch(points, max_distance, &batch);
+    ASSERT_EQ(batch.size(), points.size());
+    for (size_t k = 0; k < points.size(); ++k) {
+      const std::string where = "point " + std::to_string(k) + ", max " + std::to_string(max_distance);
+      const ClosestPointHit truth = CanonicalClosest(mesh, points[k], max_distance);
+      ASSERT_EQ(truth.found(), max_distance == inf || truth.distance <= max_distance);
+      ExpectSameHit(batch[k], truth, where);
+      ExpectSameHit(index->Closest(points[k], max_distance), truth, where + " unhinted");
+      // Any hint, good (the answer, a neighbour) or bad (far away, invalid), changes nothing.
+      const int far = static_cast<int>(TestRng().UniformIndex(mesh.num_triangles()));
+      for (const int hint : {truth.triangle, truth.triangle + 1, far, -1, static_cast<int>(mesh.num_triangles())})
+        ExpectSameHit(index->Closest(points[k], max_distance, hint), truth, where + " hint " + std::to_string(hint));
+    }
+  }
+}
+
+TEST(ClosestPointTest, BatchAndHintsGiveTheCanonicalAnswerOnATessellatedPart) {
+  ExpectCanonicalAnswers(PartWithSlivers());
+}
+
+// The same part 400 m from the origin: coordinates carry 6e-11 mm ulps, so the distance
+// bounds' rounding margins (1e-12 of the coordinates' magnitude) are what is tested.
+TEST(ClosestPointTest, BatchAndHintsGiveTheCanonicalAnswerFarFromTheOrigin) {
+  Mesh mesh = PartWithSlivers();
+  for (Eigen::Vector3d& v : mesh.vertices) v += Eigen::Vector3d(3e5, -2e5, 1e5);
+  ExpectCanonicalAnswers(mesh);
+}
+
+TEST(ClosestPointTest, SpatialOrderIsAPermutationWithNonFinitePointsLast) {
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < 20000; ++k) points.push_back(RandomPoint(-50, 50));
+  points[17] = Eigen::Vector3d(std::nan(""), 0, 0);
+  points[4000] = Eigen::Vector3d(0, std::numeric_limits<double>::infinity(), 0);
+  for (int k = 100; k < 110; ++k) points[k] = points[99];  // duplicates keep their index order
+  const std::vector<uint32_t> order = SpatialOrder(points);
+  ASSERT_EQ(order.size(), points.size());
+  std::vector<bool> seen(points.size(), false);
+  for (const uint32_t i : order) {
+    ASSERT_LT(i, points.size());
+    ASSERT_FALSE(seen[i]);
+    seen[i] = true;
+  }
+  EXPECT_EQ(order[order.size() - 2], 17u);
+  EXPECT_EQ(order[order.size() - 1], 4000u);
+  const size_t first = std::find(order.begin(), order.end(), 99u) - order.begin();
+  for (uint32_t k = 0; k <= 10; ++k) EXPECT_EQ(order[first + k], 99u + k);
+  // Locality: a Morton step averages a few nearest-neighbour spacings (mean NN distance of
+  // 20000 uniform points in a 100 mm cube: 0.554 (1e6 / 20000)^(1/3) = 2.0 mm), while random
+  // order averages the mean distance of two uniform points, 0.66 x 100 = 66 mm; 10 mm
+  // separates the two by far.
+  double sum = 0.0;
+  for (size_t k = 1; k + 2 < order.size(); ++k) sum += (points[order[k]] - points[order[k - 1]]).norm();
+  EXPECT_LT(sum / static_cast<double>(order.size() - 3), 10.0);
+}
+
 TEST(ClosestPointTest, MaxDistanceLimitsTheSearch) {
   const Mesh mesh = RandomSoup(500);
   Status status;
