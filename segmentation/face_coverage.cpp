@@ -25,13 +25,13 @@ uint64_t Pack(int64_t x, int64_t y, int64_t z) {
          static_cast<uint64_t>(z & kCellMask);
 }
 
-// Sub-triangles per edge so that no sub-triangle edge exceeds cell_mm; capped so that one
-// huge triangle cannot ask for more than 1e6 samples.
-int Subdivisions(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                 double cell_mm) {
-  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-  return static_cast<int>(std::clamp(std::ceil(longest / cell_mm), 1.0, 1000.0));
-}
+// A triangle of the longest-edge bisection of a mesh triangle.
+struct Piece {
+  Eigen::Vector3d a, b, c;
+  int depth = 0;
+};
+// Bisections of one mesh triangle at most (2^kMaxDepth pieces): a bound for huge triangles.
+constexpr int kMaxDepth = 24;
 
 }  // namespace
 
@@ -85,10 +85,13 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
   // The sample's own voxel first: on a covered face it almost always holds a foot within
   // cell_mm, so the 26 neighbours are searched only near the coverage's edge.
   static constexpr int kOrder[3] = {0, -1, 1};
-  auto covered = [&](int face, const Eigen::Vector3d& s) {
+  // hint: the foot that covered the previous sample of the triangle, tried first (the next
+  // sample lies a fraction of a cell away, so it usually covers that one too).
+  auto covered = [&](int face, const Eigen::Vector3d& s, const Eigen::Vector3d** hint) {
+    const double r2 = cell_mm * cell_mm;
+    if (*hint && (**hint - s).squaredNorm() <= r2) return true;
     int64_t x, y, z;
     cell_of(s, &x, &y, &z);
-    const double r2 = cell_mm * cell_mm;
     const auto first = voxels.begin() + face_first[static_cast<size_t>(face)];
     const auto last = voxels.begin() + face_first[static_cast<size_t>(face) + 1];
     for (int dx : kOrder) {
@@ -99,7 +102,10 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
           if (it == last || !(*it == key)) continue;
           const size_t v = static_cast<size_t>(it - voxels.begin());
           for (uint32_t e = starts[v]; e < starts[v + 1]; ++e) {
-            if ((feet[entries[e].point] - s).squaredNorm() <= r2) return true;
+            if ((feet[entries[e].point] - s).squaredNorm() <= r2) {
+              *hint = &feet[entries[e].point];
+              return true;
+            }
           }
         }
       }
@@ -119,16 +125,27 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
     const double whole = mesh.TriangleArea(t);
     tri_area[t] = whole;
     if (!(whole > 0.0) || face_first[face] == face_first[face + 1]) return;  // no point on the face
-    const int m = Subdivisions(a, b, c, cell_mm);
-    const Eigen::Vector3d du = (b - a) / m, dv = (c - a) / m;
-    const double piece = whole / (static_cast<double>(m) * m);
+    // Longest-edge bisection until no edge exceeds cell_mm; each piece counts with its area
+    // when its centroid is covered. The pieces stay well shaped, so a sliver (a long thin
+    // cylinder strip) costs as many samples as its area is worth, not its length squared.
+    thread_local std::vector<Piece> stack;
+    stack.assign(1, Piece{a, b, c, 0});
     double hit = 0.0;
-    for (int i = 0; i < m; ++i) {
-      for (int j = 0; i + j < m; ++j) {
-        const Eigen::Vector3d o = a + i * du + j * dv;
-        if (covered(face, o + (du + dv) / 3.0)) hit += piece;                         // upright
-        if (i + j < m - 1 && covered(face, o + 2.0 * (du + dv) / 3.0)) hit += piece;  // inverted
+    const Eigen::Vector3d* hint = nullptr;
+    while (!stack.empty()) {
+      const Piece q = stack.back();
+      stack.pop_back();
+      const double ab = (q.b - q.a).squaredNorm(), bc = (q.c - q.b).squaredNorm(), ca = (q.a - q.c).squaredNorm();
+      const double longest = std::max({ab, bc, ca});
+      if (longest <= cell_mm * cell_mm || q.depth >= kMaxDepth) {
+        if (covered(face, (q.a + q.b + q.c) / 3.0, &hint)) hit += 0.5 * (q.b - q.a).cross(q.c - q.a).norm();
+        continue;
       }
+      // Rotate so that the longest edge is a-b, split it at its midpoint.
+      const Piece r = longest == ab ? q : (longest == bc ? Piece{q.b, q.c, q.a, q.depth} : Piece{q.c, q.a, q.b, q.depth});
+      const Eigen::Vector3d m = 0.5 * (r.a + r.b);
+      stack.push_back({m, r.b, r.c, r.depth + 1});
+      stack.push_back({r.a, m, r.c, r.depth + 1});
     }
     tri_covered[t] = hit;
   });
