@@ -5,7 +5,7 @@ if(NOT CADINSPECT_BUILD_GUI)
 endif()
 find_package(Qt5 QUIET COMPONENTS Widgets)
 find_package(VTK 9 QUIET COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
-             InteractionStyle GUISupportQt RenderingLOD)
+             InteractionStyle GUISupportQt FiltersCore)
 if(NOT Qt5_FOUND OR NOT VTK_FOUND)
   message(STATUS "cadinspect: GUI skipped (Qt5 found: ${Qt5_FOUND}, VTK found: ${VTK_FOUND})")
   return()
@@ -13,11 +13,13 @@ endif()
 message(STATUS "cadinspect: GUI enabled (Qt ${Qt5_VERSION}, VTK ${VTK_VERSION})")
 cadinspect_add_library(NAME gui
   SOURCES
+    interactive_level.cpp
     legend_widget.cpp
     main_window.cpp
+    measure_interaction.cpp
     scene.cpp
     view_state.cpp
     viewer.cpp
   PUBLIC_DEPS cadinspect::reports Qt5::Widgets
-  PRIVATE_DEPS ${VTK_LIBRARIES})
+  PRIVATE_DEPS ${VTK_LIBRARIES} TBB::tbb)
 vtk_module_autoinit(TARGETS cadinspect_gui MODULES ${VTK_LIBRARIES})

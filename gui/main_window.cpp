@@ -1,7 +1,6 @@
 #include "gui/main_window.h"
 
 #include <QVTKOpenGLNativeWidget.h>
-#include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
 #include <vtkRenderer.h>
@@ -29,9 +28,7 @@
 #include <QStatusBar>
 #include <QTreeWidget>
 #include <QVBoxLayout>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <functional>
 
 #include "common/atomic_file.h"
@@ -324,7 +321,7 @@ void MainWindow::SyncControlsFromState() {
   syncing_ = false;
 }
 
-void MainWindow::Apply(ViewSettings settings) {
+void MainWindow::Apply(ViewSettings settings, bool render) {
   std::string error;
   if (!state_->SetSettings(settings, &error)) {
     statusBar()->showMessage(QString::fromStdString(error));
@@ -333,7 +330,7 @@ void MainWindow::Apply(ViewSettings settings) {
   }
   scene_->Update(*state_);
   RefreshPanels();
-  RenderInteractive();
+  if (render) RenderInteractive();
 }
 
 void MainWindow::ApplySettings(int face, const ViewSettings& settings, bool set_interval, StandardView view) {
@@ -348,7 +345,7 @@ void MainWindow::ApplySettings(int face, const ViewSettings& settings, bool set_
   } else {
     s.use_face_bands = false;
   }
-  Apply(s);
+  Apply(s, /*render=*/false);  // the full-resolution render below is the first
   SyncControlsFromState();
   scene_->SetView(view);
   Render();
@@ -390,14 +387,8 @@ void MainWindow::RefreshPanels() {
   }
   face_report_->setPlainText(QString::fromStdString(state_->FaceReport(s.selected_face)));
   // Histogram of the shown points' deviations against the displayed interval.
-  std::vector<double> values;
-  values.reserve(state_->shown().size());
-  for (size_t i : state_->shown()) {
-    const PointRecord& p = result_.points[i];
-    if (p.status == PointStatus::kInBand || p.status == PointStatus::kAbove || p.status == PointStatus::kBelow)
-      values.push_back(p.deviation_mm);
-  }
-  const Histogram h = ComputeHistogram(values, state_->scale().options().lower_mm, state_->scale().options().upper_mm);
+  const Histogram h = ComputeHistogram(state_->shown_deviations(), state_->scale().options().lower_mm,
+                                       state_->scale().options().upper_mm);
   const int w = std::max(histogram_->width(), 380), hh = 170;
   const RgbImage img = RenderHistogram(h, state_->scale(), w, hh,
                                        s.selected_face > 0 ? "Face " + std::to_string(s.selected_face) : "Part");
@@ -422,37 +413,6 @@ void MainWindow::RenderInteractive() {
   render_window_->SetDesiredUpdateRate(kInteractiveRate);
   render_window_->Render();
   still_render_->start();
-}
-
-std::string MainWindow::MeasureInteraction(int frames) {
-  using Clock = std::chrono::steady_clock;
-  const auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
-  Render();
-  // A few frames first: the LOD actor picks its level from measured render times.
-  for (int i = 0; i < 3; ++i) RenderInteractive();
-  const auto t0 = Clock::now();
-  for (int i = 0; i < frames; ++i) {
-    renderer_->GetActiveCamera()->Azimuth(360.0 / frames);
-    RenderInteractive();  // what the interactor does while the mouse drags
-  }
-  const auto t1 = Clock::now();
-  ViewSettings s = state_->settings();
-  s.use_face_bands = false;
-  const double lower = s.lower_mm, upper = s.upper_mm;
-  for (int i = 0; i < frames; ++i) {
-    s.lower_mm = lower * (i % 2 ? 1.0 : 0.5);
-    s.upper_mm = upper * (i % 2 ? 1.0 : 0.5);
-    Apply(s);  // recolour, panels (counts, histogram, report) and render
-  }
-  const auto t2 = Clock::now();
-  Render();
-  const auto t3 = Clock::now();
-  char buf[320];
-  std::snprintf(buf, sizeof(buf),
-                "%zu points shown: rotate %.1f ms/frame, interval edit (recolour + panels + interactive render) %.1f ms, "
-                "full-resolution still frame %.1f ms",
-                state_->counts().shown, ms(t1 - t0) / frames, ms(t2 - t1) / frames, ms(t3 - t2));
-  return buf;
 }
 
 bool MainWindow::SaveScreenshot(const QString& path, bool view_only) {

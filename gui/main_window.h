@@ -40,11 +40,13 @@ class MainWindow : public QMainWindow {
   bool SaveScreenshot(const QString& path, bool view_only = false);
   // Renders the 3D view now at full resolution.
   void Render();
-  // Renders now at the interactive rate (the point cloud's LOD) and at full resolution once
-  // the controls have been still for a moment.
+  // Renders now at the interactive level (Scene: point subset, decimated CAD, no
+  // multisampling) and at full resolution once the controls have been still for 300 ms.
   void RenderInteractive();
   // Times `frames` rotations of the camera (one render each) and `frames` edits of the
-  // tolerance interval (recolour + render): the interaction figures of bench/README.md.
+  // tolerance interval (recolour + panels + render), each frame until Qt has painted it, then
+  // restores the camera and settings and times the full-resolution still frame: the
+  // interaction figures of bench/README.md (gui/measure_interaction.cpp).
   std::string MeasureInteraction(int frames);
   ViewState* state() { return state_.get(); }
 
@@ -52,7 +54,9 @@ class MainWindow : public QMainWindow {
   void BuildUi();
   void FillFaceList();
   void SyncControlsFromState();
-  void Apply(ViewSettings settings);
+  // Applies settings to the state, scene and panels; render: at the interactive level (an
+  // edit), re-rendered at full resolution once the controls are still.
+  void Apply(ViewSettings settings, bool render = true);
   void OnFaceSelected(int face_id);
   void OnClick(int x, int y, bool double_click);
   void RefreshPanels();

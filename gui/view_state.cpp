@@ -1,8 +1,12 @@
 #include "gui/view_state.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 namespace cadinspect {
@@ -38,7 +42,16 @@ bool ViewSettings::Check(std::string* error) const {
   return true;
 }
 
-ViewState::ViewState(const InspectionResult& result) : result_(result) { SelectFace(0); }
+ViewState::ViewState(const InspectionResult& result) : result_(result) {
+  point_face_.resize(result_.points.size());
+  point_deviation_.resize(result_.points.size());
+  for (size_t i = 0; i < result_.points.size(); ++i) {
+    const PointRecord& p = result_.points[i];
+    point_face_[i] = p.face_id;
+    point_deviation_[i] = HasDeviation(p) ? p.deviation_mm : std::numeric_limits<double>::quiet_NaN();
+  }
+  SelectFace(0);
+}
 
 ColourScale ViewState::MakeScale(double lower_mm, double upper_mm) const {
   ColourScaleOptions o;
@@ -100,56 +113,88 @@ void ViewState::Recompute() {
                                  : scale_);
     }
   }
-  shown_.clear();
-  colours_.clear();
-  counts_ = {};
-  const auto& points = result_.points;
-  shown_.reserve(points.size());
-  colours_.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const PointRecord& p = points[i];
-    if (settings_.selected_face > 0 && p.face_id != settings_.selected_face) continue;
-    const bool has = HasDeviation(p);
-    if (!has && settings_.hide_outliers) continue;
-    shown_.push_back(i);
-    ++counts_.shown;
-    if (!has) {
-      colours_.push_back(scale_.no_data_colour());
-      ++counts_.no_data;
-      continue;
+  SelectShown();
+  colours_.resize(shown_.size());
+  // Colours and counts of the shown points, in parallel blocks: a million points after each
+  // interval edit. The counts are sums, so the result does not depend on the blocks.
+  const auto count_block = [&](const tbb::blocked_range<size_t>& range, ViewCounts c) {
+    for (size_t k = range.begin(); k != range.end(); ++k) {
+      const size_t i = shown_[k];
+      const double d = point_deviation_[i];
+      if (std::isnan(d)) {
+        colours_[k] = scale_.no_data_colour();
+        ++c.no_data;
+        continue;
+      }
+      const int face = point_face_[i];
+      const ColourScale& scale =
+          per_face && static_cast<size_t>(face) < face_scales_.size() ? face_scales_[face] : scale_;
+      colours_[k] = scale.Colour(d);
+      const double lower = per_face ? scale.options().lower_mm : settings_.lower_mm;
+      const double upper = per_face ? scale.options().upper_mm : settings_.upper_mm;
+      if (settings_.mode == ColourScaleMode::kThreshold) {
+        (d >= settings_.threshold_mm ? c.above : c.in_band)++;
+      } else if (d > upper) {
+        ++c.above;
+      } else if (d < lower) {
+        ++c.below;
+      } else {
+        ++c.in_band;
+      }
     }
-    const ColourScale& scale =
-        per_face && static_cast<size_t>(p.face_id) < face_scales_.size() ? face_scales_[p.face_id] : scale_;
-    colours_.push_back(scale.Colour(p.deviation_mm));
-    const double lower = per_face ? scale.options().lower_mm : settings_.lower_mm;
-    const double upper = per_face ? scale.options().upper_mm : settings_.upper_mm;
-    if (settings_.mode == ColourScaleMode::kThreshold) {
-      (p.deviation_mm >= settings_.threshold_mm ? counts_.above : counts_.in_band)++;
-    } else if (p.deviation_mm > upper) {
-      ++counts_.above;
-    } else if (p.deviation_mm < lower) {
-      ++counts_.below;
-    } else {
-      ++counts_.in_band;
-    }
-  }
-  // Segments: every shown point with a foot point on a selected face; on the whole part the
-  // N largest |deviation| (a million segments would hide the part).
+    return c;
+  };
+  const auto add = [](ViewCounts a, const ViewCounts& b) {
+    a.in_band += b.in_band;
+    a.above += b.above;
+    a.below += b.below;
+    a.no_data += b.no_data;
+    return a;
+  };
+  counts_ = tbb::parallel_reduce(tbb::blocked_range<size_t>(0, shown_.size(), 16384), ViewCounts{}, count_block, add);
+  counts_.shown = shown_.size();
+  SelectSegments();
+}
+
+// Segments: every shown point with a foot point on a selected face; on the whole part the N
+// largest |deviation| (a million segments would hide the part). They do not depend on the
+// interval either.
+void ViewState::SelectSegments() {
+  const SegmentKey key{settings_.selected_face, settings_.hide_outliers, settings_.show_segments,
+                       settings_.segment_worst_n};
+  if (key == segments_key_) return;
+  segments_key_ = key;
   segment_points_.clear();
-  if (settings_.show_segments) {
-    for (size_t i : shown_) {
-      if (HasDeviation(points[i]) && points[i].foot_in_cad.allFinite()) segment_points_.push_back(i);
-    }
-    if (settings_.selected_face == 0 && segment_points_.size() > static_cast<size_t>(settings_.segment_worst_n)) {
-      const auto by_size = [&](size_t a, size_t b) {
-        const double da = std::abs(points[a].deviation_mm), db = std::abs(points[b].deviation_mm);
-        return da != db ? da > db : a < b;
-      };
-      std::nth_element(segment_points_.begin(), segment_points_.begin() + settings_.segment_worst_n,
-                       segment_points_.end(), by_size);
-      segment_points_.resize(settings_.segment_worst_n);
-      std::sort(segment_points_.begin(), segment_points_.end());
-    }
+  if (!settings_.show_segments) return;
+  const auto& points = result_.points;
+  for (size_t i : shown_) {
+    if (!std::isnan(point_deviation_[i]) && points[i].foot_in_cad.allFinite()) segment_points_.push_back(i);
+  }
+  if (settings_.selected_face == 0 && segment_points_.size() > static_cast<size_t>(settings_.segment_worst_n)) {
+    const auto by_size = [&](size_t a, size_t b) {
+      const double da = std::abs(point_deviation_[a]), db = std::abs(point_deviation_[b]);
+      return da != db ? da > db : a < b;
+    };
+    std::nth_element(segment_points_.begin(), segment_points_.begin() + settings_.segment_worst_n,
+                     segment_points_.end(), by_size);
+    segment_points_.resize(settings_.segment_worst_n);
+    std::sort(segment_points_.begin(), segment_points_.end());
+  }
+}
+
+// The shown points change only with the selection: interval and threshold edits keep them.
+void ViewState::SelectShown() {
+  if (shown_face_ == settings_.selected_face && shown_hide_ == settings_.hide_outliers) return;
+  shown_face_ = settings_.selected_face;
+  shown_hide_ = settings_.hide_outliers;
+  shown_.clear();
+  shown_deviations_.clear();
+  for (size_t i = 0; i < point_face_.size(); ++i) {
+    if (shown_face_ > 0 && point_face_[i] != shown_face_) continue;
+    const bool has = !std::isnan(point_deviation_[i]);
+    if (!has && shown_hide_) continue;
+    shown_.push_back(i);
+    if (has) shown_deviations_.push_back(point_deviation_[i]);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "inspect/inspection_result.h"
@@ -63,6 +64,9 @@ class ViewState {
   const InspectionResult& result() const { return result_; }
   // Indices into result().points of the points shown, in scan order.
   const std::vector<size_t>& shown() const { return shown_; }
+  // Signed deviations (mm) of the shown points that have one, in shown() order: what the
+  // histogram counts. Depends only on the selection and hide_outliers, not on the interval.
+  const std::vector<double>& shown_deviations() const { return shown_deviations_; }
   // Colour of each shown point (same order as shown()).
   const std::vector<Rgb>& colours() const { return colours_; }
   const ViewCounts& counts() const { return counts_; }
@@ -81,9 +85,23 @@ class ViewState {
 
  private:
   void Recompute();
+  void SelectShown();
+  void SelectSegments();
   ColourScale MakeScale(double lower_mm, double upper_mm) const;
 
   const InspectionResult& result_;
+  // Per point, packed from result_.points once (a PointRecord is ~130 bytes; recolouring a
+  // million of them after an interval edit should not stream 130 MB): the face label and the
+  // deviation to colour, NaN for points without one (unlabelled, outliers, not inspected).
+  std::vector<int> point_face_;
+  std::vector<double> point_deviation_;
+  // Selection shown_ was built for (face, hide_outliers); -1: not built.
+  int shown_face_ = -1;
+  bool shown_hide_ = false;
+  std::vector<double> shown_deviations_;
+  // What segment_points_ was chosen for: face, hide_outliers, show_segments, segment_worst_n.
+  using SegmentKey = std::tuple<int, bool, bool, int>;
+  SegmentKey segments_key_{-1, false, false, -1};
   ViewSettings settings_;
   ColourScale scale_;
   std::vector<ColourScale> face_scales_;  // [face_id], when use_face_bands

@@ -94,8 +94,7 @@ int RunViewer(const ViewerOptions& options) {
     model = ReadModelOrNull(loaded.inputs.cad_path);
   }
 
-  // VTK 9.1's own vtkLODActor calls deprecated shader APIs and logs a warning for each: keep
-  // VTK's log to errors so the terminal shows ours.
+  // Keep VTK's log to errors so the terminal shows ours.
   vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_ERROR);
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   static int argc = 1;
@@ -108,13 +107,16 @@ int RunViewer(const ViewerOptions& options) {
   int exit_code = 0;
   auto finish_setup = [&] {
     window.ApplySettings(options.face, options.settings, options.set_interval, ViewFromOptions(options));
-    if (options.measure_frames > 0) {
+    if (options.measure_frames > 0 || !options.screenshot_path.empty()) {
       QTimer::singleShot(0, &window, [&] {
-        std::cerr << "interaction: " << window.MeasureInteraction(options.measure_frames) << "\n";
-        QApplication::quit();
-      });
-    } else if (!options.screenshot_path.empty()) {
-      QTimer::singleShot(0, &window, [&] {
+        // With both, the screenshot shows the view at rest after the measured interaction.
+        if (options.measure_frames > 0) {
+          std::cerr << "interaction: " << window.MeasureInteraction(options.measure_frames) << "\n";
+        }
+        if (options.screenshot_path.empty()) {
+          QApplication::quit();
+          return;
+        }
         window.Render();
         QApplication::processEvents();
         if (!window.SaveScreenshot(QString::fromStdString(options.screenshot_path), options.screenshot_view_only)) {

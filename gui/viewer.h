@@ -19,7 +19,8 @@ struct ViewerOptions {
   std::string screenshot_path;
   // What the screenshot holds: the whole window, or only the 3D view.
   bool screenshot_view_only = false;
-  // > 0: time this many rotations and interval edits, print the figures to stderr and exit.
+  // > 0: time this many rotations and interval edits, print the figures to stderr and exit
+  // (after the screenshot, if one is asked for: it then shows the view at rest afterwards).
   int measure_frames = 0;
   // Initial display: face to select (0: whole part), mode, interval (when set_interval),
   // threshold, segments, hidden outliers, standard view ("iso", "top", "front").

@@ -103,6 +103,46 @@ TEST(ViewState, SegmentsOfWorstPointsAreMagnified) {
   }
 }
 
+TEST(ViewState, ShownDeviationsAreTheHistogramValues) {
+  const InspectionResult r = testing::MakeSyntheticResult();
+  ViewState state(r);
+  // Whole part: the 3200 labelled points' deviations in scan order, not the 10 outliers.
+  std::vector<double> expected;
+  for (const PointRecord& p : r.points) {
+    if (p.face_id > 0) expected.push_back(p.deviation_mm);
+  }
+  EXPECT_EQ(state.shown_deviations(), expected);
+  state.SelectFace(2);
+  EXPECT_EQ(state.shown_deviations(), std::vector<double>(1600, testing::kFace2DeviationMm));
+}
+
+// Interval edits reuse the shown points and segments; the result must be what a fresh state
+// computes for the same settings, on a result large enough for the parallel recolouring to
+// split the work (2 x 300 x 300 points).
+TEST(ViewState, EditedStateEqualsAFreshOne) {
+  const InspectionResult r = testing::MakeSyntheticResult(300);
+  ViewState edited(r);
+  ViewSettings s = edited.settings();
+  s.show_segments = true;
+  s.segment_worst_n = 50;
+  for (double half_width : {0.2, 0.03, 0.07}) {
+    s.lower_mm = -half_width;
+    s.upper_mm = half_width;
+    s.use_face_bands = false;
+    ASSERT_TRUE(edited.SetSettings(s));
+  }
+  ViewState fresh(r);
+  ASSERT_TRUE(fresh.SetSettings(s));
+  EXPECT_EQ(edited.shown(), fresh.shown());
+  EXPECT_EQ(edited.colours(), fresh.colours());
+  EXPECT_EQ(edited.segment_points(), fresh.segment_points());
+  // Known truth for [-0.07, +0.07]: face 1's -0.05 / 0 / +0.05 are in, face 2's +0.25 above.
+  EXPECT_EQ(edited.counts().in_band, 90000u);
+  EXPECT_EQ(edited.counts().above, 90000u);
+  EXPECT_EQ(edited.counts().below, 0u);
+  EXPECT_EQ(edited.counts().no_data, 10u);
+}
+
 TEST(ViewState, ReportsCarryTheFig7Counts) {
   const InspectionResult r = testing::MakeSyntheticResult();
   ViewState state(r);
