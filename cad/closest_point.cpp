@@ -198,16 +198,24 @@ struct PerFaceQuery {
 
 bool PerFaceCallback(RTCPointQueryFunctionArguments* args) {
   auto* q = static_cast<PerFaceQuery*>(args->userPtr);
-  if (q->impl->FartherThan(args->primID, q->p, q->radius_mm)) return false;
-  const ClosestPointHit hit = q->impl->HitOn(args->primID, q->p);
-  if (hit.distance > q->radius_mm) return false;
+  // The face's best so far bounds the search for it: a triangle farther than that cannot win.
+  const int face_id = q->impl->packed[args->primID].face_id;
+  ClosestPointHit* same = nullptr;
   for (ClosestPointHit& h : *q->hits) {
-    if (h.face_id == hit.face_id) {
-      if (hit.distance < h.distance) h = hit;
-      return false;
+    if (h.face_id == face_id) {
+      same = &h;
+      break;
     }
   }
-  q->hits->push_back(hit);
+  const double limit = same ? std::min(q->radius_mm, same->distance) : q->radius_mm;
+  if (q->impl->FartherThan(args->primID, q->p, limit)) return false;
+  const ClosestPointHit hit = q->impl->HitOn(args->primID, q->p);
+  if (hit.distance > q->radius_mm) return false;
+  if (same) {
+    if (hit.distance < same->distance) *same = hit;
+  } else {
+    q->hits->push_back(hit);
+  }
   return false;
 }
 
