@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cad/closest_point.h"
+#include "common/file_parse.h"
 #include "common/logging.h"
 #include "segmentation/face_candidates.h"
 #include "segmentation/face_coverage.h"
@@ -299,6 +300,13 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
 
   const Labeller labeller(options, projector, in, knn.get());
   std::vector<PointLabel>& labels = labelling->labels;
+  if (labels.capacity() < in.points.size()) {
+    // ~200 bytes per point: on huge pages, 4 KiB page faults would cost a tenth of the run.
+    std::vector<PointLabel> fresh;
+    fresh.reserve(in.points.size());
+    AdviseHugePages(fresh.data(), in.points.size() * sizeof(PointLabel));
+    labels.swap(fresh);
+  }
   labels.resize(in.points.size());
   tbb::combinable<Scratch> scratch;
   const size_t n = in.points.size();
