@@ -21,6 +21,41 @@ struct FloatCloud {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, FloatCloud>,
                                                  FloatCloud, 3, uint32_t>;
 
+// nanoflann's k-NN result set, starting from a known bound on the k-th squared distance
+// instead of infinity: the k best so far, ascending; the last slot holds the bound until k
+// points have been found.
+class BoundedResult {
+ public:
+  using DistanceType = float;
+  using IndexType = uint32_t;
+  BoundedResult(size_t k, uint32_t* indices, float* d2, float bound2) : k_(k), indices_(indices), d2_(d2) {
+    d2_[k_ - 1] = bound2;
+  }
+  size_t size() const { return count_; }
+  bool full() const { return count_ == k_; }
+  bool addPoint(float d2, uint32_t index) {
+    size_t i = count_;
+    for (; i > 0 && d2_[i - 1] > d2; --i) {
+      if (i < k_) {
+        d2_[i] = d2_[i - 1];
+        indices_[i] = indices_[i - 1];
+      }
+    }
+    if (i < k_) {
+      d2_[i] = d2;
+      indices_[i] = index;
+    }
+    if (count_ < k_) ++count_;
+    return true;
+  }
+  float worstDist() const { return d2_[k_ - 1]; }
+
+ private:
+  size_t k_, count_ = 0;
+  uint32_t* indices_;
+  float* d2_;
+};
+
 // Leaf size 10 is nanoflann's default; bench_segmentation measured 10-20 as equivalent for
 // k = 20 queries and a larger leaf as slower.
 constexpr size_t kLeafSize = 10;
@@ -52,7 +87,7 @@ KnnIndex::~KnnIndex() = default;
 size_t KnnIndex::size() const { return impl_->cloud.points.size(); }
 
 size_t KnnIndex::Nearest(const Eigen::Vector3d& query, size_t k, std::vector<uint32_t>* indices,
-                         std::vector<float>* sq_distances) const {
+                         std::vector<float>* sq_distances, double upper_bound_mm) const {
   indices->resize(k);
   sq_distances->resize(k);
   if (k == 0 || size() == 0 || !query.allFinite()) {
@@ -61,7 +96,16 @@ size_t KnnIndex::Nearest(const Eigen::Vector3d& query, size_t k, std::vector<uin
     return 0;
   }
   const Eigen::Vector3f q = query.cast<float>();
-  const size_t found = impl_->tree->knnSearch(q.data(), k, indices->data(), sq_distances->data());
+  size_t found = 0;
+  if (std::isfinite(upper_bound_mm) && k <= size()) {
+    // The k nearest lie within the bound: the search starts with it as its k-th distance
+    // (and 1e-5 relative slack for float rounding), so it prunes from the first leaf on.
+    BoundedResult result(k, indices->data(), sq_distances->data(),
+                         static_cast<float>(upper_bound_mm * upper_bound_mm * (1.0 + 1e-5)));
+    impl_->tree->findNeighbors(result, q.data(), nanoflann::SearchParams());
+    found = result.size();
+  }
+  if (found < k) found = impl_->tree->knnSearch(q.data(), k, indices->data(), sq_distances->data());
   indices->resize(found);
   sq_distances->resize(found);
   for (uint32_t& i : *indices) i = impl_->original[i];

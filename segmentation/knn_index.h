@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -23,8 +24,12 @@ class KnnIndex {
   // and their squared distances (mm^2); a point coinciding with query is included. Returns
   // the count (< k only when the cloud holds fewer finite points). indices/sq_distances are
   // resized to the count.
+  // upper_bound_mm: when finite, a distance within which at least k finite points are known
+  // to lie (e.g. the previous query's k-th distance plus the step to this query): the search
+  // prunes by it from the start. The answer is the same.
   size_t Nearest(const Eigen::Vector3d& query, size_t k, std::vector<uint32_t>* indices,
-                 std::vector<float>* sq_distances) const;
+                 std::vector<float>* sq_distances,
+                 double upper_bound_mm = std::numeric_limits<double>::infinity()) const;
   // Indices of the finite points within radius_mm of query, nearest first, at most
   // max_count (the nearest ones).
   size_t WithinRadius(const Eigen::Vector3d& query, double radius_mm, size_t max_count,

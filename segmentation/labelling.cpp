@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "cad/closest_point.h"
@@ -43,6 +44,11 @@ struct Scratch {
   std::vector<float> sq_distances;
   std::vector<Eigen::Vector3d> neighbours;
   double neighbourhood_cpu = 0.0, labelling_cpu = 0.0;
+  // The previous k-NN query of this thread (points come in Morton order, so it is near):
+  // its k-th distance plus the step to the next query bounds that one's k-th distance.
+  Eigen::Vector3d previous_query = Eigen::Vector3d::Zero();
+  double previous_kth_mm = std::numeric_limits<double>::infinity();
+  size_t previous_k = 0;
 };
 
 class Labeller {
@@ -133,7 +139,12 @@ class Labeller {
         knn_->WithinRadius(p, o_.neighbourhood_radius_mm, static_cast<size_t>(o_.max_neighbours),
                            &s->indices);
       } else {
-        knn_->Nearest(p, k, &s->indices, &s->sq_distances);
+        const double bound = s->previous_k == k ? s->previous_kth_mm + (p - s->previous_query).norm()
+                                                : std::numeric_limits<double>::infinity();
+        knn_->Nearest(p, k, &s->indices, &s->sq_distances, bound);
+        s->previous_query = p;
+        s->previous_k = s->indices.size() == k ? k : 0;
+        if (s->previous_k) s->previous_kth_mm = std::sqrt(static_cast<double>(s->sq_distances.back()));
       }
       Gather(s);
       fit = FitLocalSurface(p, s->neighbours, o_.local_fit);

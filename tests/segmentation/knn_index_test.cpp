@@ -123,6 +123,27 @@ TEST(KnnIndex, SheetAndFarQueriesMatchBruteForce) {
   EXPECT_EQ(small.Nearest(Eigen::Vector3d(1e4, 0, 0), 20, &found, &d2), 10u);
 }
 
+// A bound from the previous query (its k-th distance plus the step) changes nothing.
+TEST(KnnIndex, UpperBoundGivesTheSameAnswer) {
+  const auto points = RandomCloud(5000);
+  const KnnIndex index(points);
+  std::vector<uint32_t> plain, bounded;
+  std::vector<float> d2_plain, d2_bounded;
+  for (int t = 1; t < 300; ++t) {
+    const Eigen::Vector3d& previous = points[t - 1];
+    index.Nearest(previous, 20, &plain, &d2_plain);
+    const double bound = std::sqrt(d2_plain.back()) + (points[t] - previous).norm();
+    index.Nearest(points[t], 20, &plain, &d2_plain);
+    index.Nearest(points[t], 20, &bounded, &d2_bounded, bound);
+    EXPECT_EQ(bounded, plain);
+    EXPECT_EQ(d2_bounded, d2_plain);
+  }
+  // A bound too small to hold k points falls back to the unbounded search.
+  index.Nearest(points[7], 20, &bounded, &d2_bounded, 1e-6);
+  index.Nearest(points[7], 20, &plain, &d2_plain);
+  EXPECT_EQ(bounded, plain);
+}
+
 TEST(KnnIndex, EmptyCloud) {
   const KnnIndex index(std::vector<Eigen::Vector3d>{});
   std::vector<uint32_t> found;
