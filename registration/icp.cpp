@@ -86,11 +86,6 @@ IcpResult RunIcp(const IcpOptions& options, IcpMetric metric, const SurfaceModel
     // leave the fit; without one it is the paper's mean squared distance.
     const double c = options.max_correspondence_distance_mm;
     const double cap2 = std::isfinite(c) ? c * c : 0.0;
-    if (options.reject_boundary) {
-      for (SurfacePoint& m : matches) {
-        if (m.on_boundary) m.found = false;
-      }
-    }
     for (size_t i = 0; i < moved.size(); ++i) {
       if (!matches[i].found) {
         sum_d2 += cap2;

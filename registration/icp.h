@@ -29,9 +29,6 @@ struct IcpOptions {
   // Pairs farther apart than this are left out of the fit, mm (infinity: the paper's plain
   // ICP, every point counts).
   double max_correspondence_distance_mm = std::numeric_limits<double>::infinity();
-  // Leave out pairs whose surface point lies on a face boundary (Turk and Levoy's boundary
-  // rejection): clutter touching the part (a fixture plane flush with a face) projects there.
-  bool reject_boundary = false;
   bool Check(std::string* error) const;
 };
 

@@ -126,7 +126,6 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
   for (const auto& p : refine) centre_in_scan += p;
   centre_in_scan /= static_cast<double>(std::max<size_t>(1, refine.size()));
   std::vector<uint8_t> inlier;  // of refine, at the previous pass
-  std::vector<Eigen::Vector3d> moved(refine.size());
   std::vector<SurfacePoint> hits;
   for (int phase = 0; phase < 2; ++phase) {
     const SurfaceModel& surface = phase == 0 ? coarse : fine;
@@ -140,17 +139,15 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
         a.cancelled = true;
         return a;
       }
-      // Twice the inlier threshold: s may grow a little from one pass to the next.
+      // Searched to twice the inlier threshold: s may grow a little from one pass to the next.
       const double threshold = std::max(o.inlier_factor * s, 1e-9);
-      for (size_t i = 0; i < refine.size(); ++i) moved[i] = a.pose * refine[i];
-      surface.Closest(moved, 2.0 * threshold, &hits);
-      auto dist = [&](size_t i) { return hits[i].found ? hits[i].distance_mm : std::numeric_limits<double>::infinity(); };
+      const std::vector<double> d = Distances(surface, refine, a.pose, 2.0 * threshold, &hits);
       if (!inlier.empty()) {
-        std::vector<double> d;
+        std::vector<double> previous;
         for (size_t i = 0; i < refine.size(); ++i) {
-          if (inlier[i]) d.push_back(dist(i));
+          if (inlier[i]) previous.push_back(d[i]);
         }
-        s = RobustScale(MedianSquared(d), d.size());
+        s = RobustScale(MedianSquared(previous), previous.size());
       }
       if (round > 0 && last_move_mm < settle * s) {
         a.converged = true;
@@ -161,17 +158,19 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
       inlier.assign(refine.size(), 0);
       Eigen::Vector3d centre = Eigen::Vector3d::Zero();
       size_t count = 0;
+      // Pairs on a face boundary stay out of the fit (Turk and Levoy's boundary rejection):
+      // clutter touching the part (a fixture plane flush with a face) projects there.
       for (size_t i = 0; i < refine.size(); ++i) {
-        if (!(dist(i) <= t)) continue;
+        if (!(d[i] <= t)) continue;
         inlier[i] = 1;
         if (hits[i].on_boundary) continue;
-        centre += moved[i];
+        centre += a.pose * refine[i];
         ++count;
       }
       if (count < 7) break;
       PointToPlaneSystem system(centre / static_cast<double>(count));
       for (size_t i = 0; i < refine.size(); ++i) {
-        if (inlier[i] && !hits[i].on_boundary) system.Add(moved[i], hits[i].point, hits[i].normal);
+        if (inlier[i] && !hits[i].on_boundary) system.Add(a.pose * refine[i], hits[i].point, hits[i].normal);
       }
       RigidTransform delta;
       if (!SolvePointToPlane(system, &delta)) break;
