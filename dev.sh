@@ -17,7 +17,7 @@ PACKAGES=(
   libocct-data-exchange-dev libocct-ocaf-dev
   libnanoflann-dev libflann-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
-  libhpdf-dev libopencv-dev
+  libhpdf-dev libopencv-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   qtbase5-dev libvtk9-dev libvtk9-qt-dev
   poppler-utils xvfb xauth libgl1-mesa-dri fonts-dejavu-core

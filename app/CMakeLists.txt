@@ -13,11 +13,13 @@ cadinspect_add_library(NAME app
   PUBLIC_DEPS cadinspect::inspect cadinspect::reports
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 
-# The viewer links in only when gui/ was built (Qt 5 and VTK 9 found).
-if(TARGET cadinspect::gui)
-  target_link_libraries(cadinspect_app PRIVATE cadinspect::gui)
-  target_compile_definitions(cadinspect_app PRIVATE CADINSPECT_HAVE_GUI)
-endif()
-
 add_executable(cadinspect main.cpp)
 target_link_libraries(cadinspect PRIVATE cadinspect::app)
+
+# The viewer is its own executable, built only when gui/ was (Qt 5 and VTK 9 found);
+# `cadinspect view` starts it (view_command.cpp).
+if(TARGET cadinspect::gui)
+  add_executable(cadinspect-view viewer_main.cpp)
+  target_link_libraries(cadinspect-view PRIVATE cadinspect::app cadinspect::gui CLI11::CLI11)
+  add_dependencies(cadinspect cadinspect-view)
+endif()

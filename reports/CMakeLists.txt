@@ -10,4 +10,4 @@ cadinspect_add_library(NAME reports
     report_images.cpp
     result_files.cpp
   PUBLIC_DEPS cadinspect::inspect
-  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs cadinspect_hpdf TBB::tbb nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS opencv_core opencv_imgproc PNG::PNG cadinspect_hpdf TBB::tbb nlohmann_json::nlohmann_json)

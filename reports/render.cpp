@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <limits>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <png.h>
 
 #include "common/atomic_file.h"
 
@@ -90,15 +90,23 @@ void ViewAxes(const ViewSpec& spec, Eigen::Vector3d* forward, Eigen::Vector3d* u
 Status EncodePng(const RgbImage& image, std::vector<uint8_t>* png) {
   if (image.empty() || image.pixels.size() != static_cast<size_t>(image.width) * image.height * 3)
     return Status::InvalidArgument("EncodePng: image is empty or its pixel buffer has the wrong size");
-  try {
-    const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.pixels.data()));
-    cv::Mat bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    if (!cv::imencode(".png", bgr, *png)) return Status::Internal("EncodePng: OpenCV could not encode PNG");
-  } catch (const cv::Exception& e) {
-    return Status::Internal(std::string("EncodePng: ") + e.what());
+  // libpng's simplified API: a first call sizes the buffer, the second fills it.
+  png_image header{};
+  header.version = PNG_IMAGE_VERSION;
+  header.width = static_cast<png_uint_32>(image.width);
+  header.height = static_cast<png_uint_32>(image.height);
+  header.format = PNG_FORMAT_RGB;
+  png_alloc_size_t size = 0;
+  if (png_image_write_to_memory(&header, nullptr, &size, 0, image.pixels.data(), 0, nullptr) != 0) {
+    png->resize(size);
+    if (png_image_write_to_memory(&header, png->data(), &size, 0, image.pixels.data(), 0, nullptr) != 0) {
+      png->resize(size);
+      return Status::Ok();
+    }
   }
-  return Status::Ok();
+  const std::string message = std::string("EncodePng: libpng could not encode the image: ") + header.message;
+  png_image_free(&header);
+  return Status::Internal(message);
 }
 
 Status WritePng(const RgbImage& image, const std::string& path) {
