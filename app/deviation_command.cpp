@@ -22,9 +22,9 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "cad/cad_reader.h"
+#include "cad/model_cache.h"
 #include "cad/projection.h"
 #include "common/atomic_file.h"
-#include "common/file_parse.h"
 
 namespace cadinspect {
 namespace {
@@ -35,6 +35,24 @@ void Append(std::string* out, double value, std::chars_format format, int precis
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, format, precision);
   out->append(buffer, result.ptr);
+}
+
+// value to 9 decimals: as std::to_chars(fixed, 9) but through integers, ~5x faster (the CSV's
+// formatting was half of its writing time). Rounding value * 1e9 first can move the last
+// digit by one (1e-9 mm) for values within 1e-4 of a half unit; |value| >= 1e9 mm goes
+// through to_chars.
+void AppendFixed9(std::string* out, double value) {
+  if (!(std::abs(value) < 1e9)) return Append(out, value, std::chars_format::fixed, 9);
+  const long long scaled = std::llround(value * 1e9);
+  if (scaled < 0 || std::signbit(value)) out->push_back('-');
+  const unsigned long long magnitude = static_cast<unsigned long long>(scaled < 0 ? -scaled : scaled);
+  char buffer[32];
+  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), magnitude / 1000000000ULL).ptr);
+  unsigned long long fraction = magnitude % 1000000000ULL;
+  char digits[10];
+  digits[0] = '.';
+  for (int k = 9; k >= 1; --k, fraction /= 10) digits[k] = static_cast<char>('0' + fraction % 10);
+  out->append(digits, 10);
 }
 
 void AppendRow(std::string* out, size_t index, const SurfaceProjection& r) {
@@ -48,7 +66,7 @@ void AppendRow(std::string* out, size_t index, const SurfaceProjection& r) {
   }
   for (double mm : {r.signed_distance_mm, r.foot.x(), r.foot.y(), r.foot.z()}) {
     out->push_back(',');
-    Append(out, mm, std::chars_format::fixed, 9);
+    AppendFixed9(out, mm);
   }
   for (double t : {r.uv.x(), r.uv.y()}) {
     out->push_back(',');
@@ -77,6 +95,7 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
 
   ScanReadOptions scan_options;
   CadReadOptions cad_options;
+  cad_options.cache_dir = DefaultCadCacheDirectory();
   if (!FromString(units_text, &scan_options.units))
     return FailCommand(kName, Status::InvalidArgument("--units '" + units_text + "': must be mm, cm, m or in"));
   if (!FromString(cad_units_text, &cad_options.mesh_units))
@@ -104,36 +123,52 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
 
   const std::unique_ptr<CadProjector> projector = CadProjector::Build(model, ProjectionOptions(), &status);
   if (!projector) return FailCommand(kName, status);
-  std::vector<SurfaceProjection> results;
-  // ~100 MB for a million points: on huge pages, or 4 KiB page faults cost a large part of
-  // the projection (ProjectBatch's resize is the first touch).
-  results.reserve(scan.size());
-  AdviseHugePages(results.data(), scan.size() * sizeof(SurfaceProjection));
-  projector->ProjectBatch(scan.points, limit_mm, &results);
   const auto t3 = std::chrono::steady_clock::now();
-
-  // Row r is the file's point r: the scan's point r - (dropped rows before r), or a dropped
-  // one. Rows are formatted in parallel blocks and written in order, a round of blocks at a
-  // time, reusing the blocks' buffers (bounded memory, no fresh pages per row).
   AtomicFile file(out_path);
   if (!file.is_open()) return FailCommand(kName, Status::InvalidInput(out_path + ": cannot create the output file"));
   file.stream() << "index,face_id,signed_distance_mm,foot_x,foot_y,foot_z,u,v\n";
-  const size_t rows = results.size() + dropped.size();
-  constexpr size_t kBlock = 8192, kBlocksPerRound = 8;
+
+  // Row r is the file's point r: the scan's point r - (dropped rows before r), or a dropped
+  // one, so the points of a range of rows are consecutive in the scan. The rows go in rounds:
+  // a round's points are projected (ProjectBatch: in Morton order), its rows formatted in
+  // parallel blocks and written before the next round. Memory stays small and in cache (all
+  // results at once were 90 MB of fresh pages per million points).
+  const size_t rows = scan.size() + dropped.size();
+  auto dropped_before = [&](size_t row) {
+    return static_cast<size_t>(std::lower_bound(dropped.begin(), dropped.end(), row) - dropped.begin());
+  };
+  constexpr size_t kBlock = 8192, kBlocksPerRound = 8, kRound = kBlock * kBlocksPerRound;
   std::vector<std::string> blocks(kBlocksPerRound);
-  for (size_t round = 0; round < rows; round += kBlock * kBlocksPerRound) {
-    const size_t count = std::min(kBlocksPerRound, (rows - round + kBlock - 1) / kBlock);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<SurfaceProjection> results;
+  size_t on_face = 0, inexact = 0;
+  double max_abs = 0.0, project_seconds = 0.0;
+  for (size_t round = 0; round < rows; round += kRound) {
+    const auto start = std::chrono::steady_clock::now();
+    const size_t end = std::min(rows, round + kRound);
+    const size_t first_point = round - dropped_before(round);
+    points.assign(scan.points.begin() + static_cast<std::ptrdiff_t>(first_point),
+                  scan.points.begin() + static_cast<std::ptrdiff_t>(end - dropped_before(end)));
+    projector->ProjectBatch(points, limit_mm, &results);
+    project_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const SurfaceProjection& r : results) {
+      if (!r.found()) continue;
+      ++on_face;
+      inexact += !r.exact;
+      max_abs = std::max(max_abs, std::abs(r.signed_distance_mm));
+    }
+    const size_t count = (end - round + kBlock - 1) / kBlock;
     tbb::parallel_for(size_t{0}, count, [&](size_t b) {
       std::string& text = blocks[b];
       text.clear();
-      const size_t first = round + b * kBlock, last = std::min(rows, first + kBlock);
-      size_t skipped = static_cast<size_t>(std::lower_bound(dropped.begin(), dropped.end(), first) - dropped.begin());
+      const size_t first = round + b * kBlock, last = std::min(end, first + kBlock);
+      size_t skipped = dropped_before(first);
       for (size_t r = first; r < last; ++r) {
         if (skipped < dropped.size() && dropped[skipped] == r) {
           AppendRow(&text, r, SurfaceProjection());
           ++skipped;
         } else {
-          AppendRow(&text, r, results[r - skipped]);
+          AppendRow(&text, r, results[r - skipped - first_point]);
         }
       }
     });
@@ -143,20 +178,14 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
   if (!status.ok()) return FailCommand(kName, status);
   const auto t4 = std::chrono::steady_clock::now();
 
-  size_t on_face = 0, inexact = 0;
-  double max_abs = 0.0;
-  for (const SurfaceProjection& r : results) {
-    if (!r.found()) continue;
-    ++on_face;
-    inexact += !r.exact;
-    max_abs = std::max(max_abs, std::abs(r.signed_distance_mm));
-  }
   auto seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   std::cout << "deviation: " << rows << " points, " << on_face << " on " << model.faces.size() << " faces ("
             << inexact << " from the tessellation only";
   if (!dropped.empty()) std::cout << ", " << dropped.size() << " with NaN/Inf coordinates";
-  std::cout << "), max |d| " << max_abs << " mm; read CAD " << seconds(t0, t1) << " s, scan " << seconds(t1, t2)
-            << " s, project " << seconds(t2, t3) << " s, write " << seconds(t3, t4) << " s -> " << out_path << "\n";
+  std::cout << "), max |d| " << max_abs << " mm; read CAD " << seconds(t0, t1)
+            << (cad_summary.from_cache ? " s (model cache), scan " : " s, scan ") << seconds(t1, t2)
+            << " s, index " << seconds(t2, t3) << " s, project " << project_seconds << " s, write "
+            << seconds(t3, t4) - project_seconds << " s -> " << out_path << "\n";
   return 0;
 }
 

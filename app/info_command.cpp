@@ -22,6 +22,7 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "cad/cad_reader.h"
+#include "cad/model_cache.h"
 #include "cad/mesh_faces.h"
 #include "cad/mesh_io.h"
 #include "common/file_parse.h"
@@ -137,7 +138,9 @@ Status DescribeMesh(const std::string& path, LengthUnit units, Json* out) {
 Status DescribeCadModel(const std::string& path, Json* out) {
   CadModel model;
   CadReadSummary summary;
-  Status status = ReadCadModel(path, CadReadOptions{}, &model, &summary);
+  CadReadOptions options;
+  options.cache_dir = DefaultCadCacheDirectory();
+  Status status = ReadCadModel(path, options, &model, &summary);
   if (!status.ok()) return status;
   *out = {{"file", path}, {"kind", "cad"}, {"format", model.format}, {"units", "mm"},
           {"num_faces", model.faces.size()}, {"unsupported_faces", summary.unsupported_faces},

@@ -18,6 +18,7 @@
 
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "cad/model_cache.h"
 #include "common/logging.h"
 #include "inspect/inspection.h"
 #include "inspect/inspection_files.h"
@@ -86,6 +87,7 @@ int RunInspectCommand(const std::vector<std::string>& args) {
     return FailCommand(kName, Status::InvalidArgument("--cad-units " + cad_units_text + ": must be mm, cm, m or in"));
   }
   files.cad.chord_tolerance_mm = chord_mm;
+  files.cad.cache_dir = DefaultCadCacheDirectory();
   if (!files.cad.Check(&error)) return FailCommand(kName, Status::InvalidArgument("--chord-tolerance: " + error));
   if (std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir)) {
     return FailCommand(kName, Status::InvalidArgument("--out " + out_dir + ": exists and is not a directory"));

@@ -15,6 +15,7 @@
 #include "app/commands.h"
 #include "inspect/inspection_files.h"
 #include "cad/cad_reader.h"
+#include "cad/model_cache.h"
 #include "cad/closest_point.h"
 #include "cad/projection.h"
 #include "registration/registration.h"
@@ -87,10 +88,12 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
   }
 
   TerminalProgress progress;
+  CadReadOptions cad_options;
+  cad_options.cache_dir = DefaultCadCacheDirectory();
   CadModel model;
   Scan scan;
   std::unique_ptr<CadProjector> projector;
-  if (Status st = ReadModelAndScan(cad_path, CadReadOptions(), scan_path, units, ProjectionOptions{}, &model, &scan, &projector,
+  if (Status st = ReadModelAndScan(cad_path, cad_options, scan_path, units, ProjectionOptions{}, &model, &scan, &projector,
                                    &progress);
       !st.ok()) {
     return FailCommand(kName, st);

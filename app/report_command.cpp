@@ -11,6 +11,7 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "cad/cad_reader.h"
+#include "cad/model_cache.h"
 #include "inspect/inspection_files.h"
 #include "reports/pdf_report.h"
 #include "reports/report_images.h"
@@ -60,7 +61,9 @@ int RunReportCommand(const std::vector<std::string>& args) {
   const Mesh* mesh = nullptr;
   if (!cad_path.empty()) {
     CadReadSummary read;
-    status = ReadCadModel(cad_path, CadReadOptions(), &model, &read);
+    CadReadOptions cad_options;
+    cad_options.cache_dir = DefaultCadCacheDirectory();
+    status = ReadCadModel(cad_path, cad_options, &model, &read);
     if (status.ok()) {
       mesh = &model.mesh;
     } else {

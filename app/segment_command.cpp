@@ -16,6 +16,7 @@
 #include "app/commands.h"
 #include "inspect/inspection_files.h"
 #include "cad/cad_reader.h"
+#include "cad/model_cache.h"
 #include "cad/projection.h"
 #include "common/atomic_file.h"
 #include "registration/registration.h"
@@ -112,10 +113,12 @@ int RunSegmentCommand(const std::vector<std::string>& args) {
   }
 
   TerminalProgress progress;
+  CadReadOptions cad_options;
+  cad_options.cache_dir = DefaultCadCacheDirectory();
   CadModel model;
   Scan scan;
   std::unique_ptr<CadProjector> projector;
-  if (Status st = ReadModelAndScan(cad_path, CadReadOptions(), scan_path, units, o.projection, &model, &scan, &projector,
+  if (Status st = ReadModelAndScan(cad_path, cad_options, scan_path, units, o.projection, &model, &scan, &projector,
                                    &progress);
       !st.ok()) {
     return FailCommand(kName, st);

@@ -16,6 +16,7 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "cad/cad_reader.h"
+#include "cad/model_cache.h"
 #include "common/atomic_file.h"
 #include "common/file_parse.h"
 
@@ -102,6 +103,7 @@ int RunSimulateCommand(const std::vector<std::string>& args) {
 
   TerminalProgress progress;
   CadReadOptions read_options;
+  read_options.cache_dir = DefaultCadCacheDirectory();
   read_options.chord_tolerance_mm = chord_mm;
   if (!read_options.Check(&error)) return FailCommand(kName, Status::InvalidArgument("--chord-tolerance: " + error));
   CadModel model;

@@ -2,9 +2,11 @@
 # End-to-end `cadinspect deviation` (issue 3): signed distance of ~1 M simulated points of the
 # NIST CTC-02 STEP part (664 faces, ../shared/realdata) to its exact faces, reading the STEP
 # and the scan included, dev.csv written. Goal: >= 1.5 M points/s on 2 cores.
-# Runs twice (the machine is shared: report the faster run and the load average printed) and
-# prints, per run, the command's own stage times (read CAD, scan, project, write), wall time,
-# CPU time, peak RSS and points per second of wall time.
+# Runs three times: first with an empty model cache (WORK_DIR/model-cache: the STEP file is
+# parsed and meshed by OpenCASCADE), then twice loading the model from it (cad/model_cache.h,
+# what every run after a model's first is). Prints, per run, the command's own stage times
+# (read CAD, scan, index, project, write), wall time, CPU time, peak RSS and points per second
+# of wall time.
 #   bench/bench_deviation.sh [BUILD_DIR] [WORK_DIR]
 # WORK_DIR/scan.ply is the scan bench_inspection.sh simulates (one gantry view, 1.02 M
 # points); when it is missing, bench_inspection.sh is run once first to make it.
@@ -19,8 +21,10 @@ if [[ ! -f "$work/scan.ply" ]]; then  # bench_inspection.sh simulates it (and ru
   "$here/bench_inspection.sh" "$build" "$work" >/dev/null
 fi
 cd "$work"
+export CADINSPECT_CACHE_DIR=$work/model-cache
+rm -rf "$CADINSPECT_CACHE_DIR"
 echo "load: $(uptime | sed 's/.*load average/load average/')"
-for run in 1 2; do
+for run in 1 2 3; do
   /usr/bin/time -f "%e %U %S %M" -o deviation.time \
     "$build/app/cadinspect" deviation --cad "$model" --scan scan.ply --out dev.csv >deviation.out 2>deviation.err
   read -r wall user sys rss <deviation.time

@@ -3,7 +3,8 @@
 # outliers) of the NIST CTC-02 STEP part (664 faces: B-splines, cylinders, planes, cones; from
 # ../shared/realdata), without PDF. Target: <= 5 s wall on 2 cores, peak memory <= 1.5 GB.
 # Prints the wall time and peak RSS (/usr/bin/time -v) and the per-stage times that
-# `cadinspect inspect` logs.
+# `cadinspect inspect` logs, for a first run that reads the STEP file with OpenCASCADE (model
+# cache WORK_DIR/model-cache emptied) and a second that loads it from the cache (cad/model_cache.h).
 #   bench/bench_inspection.sh [BUILD_DIR] [WORK_DIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -18,6 +19,7 @@ if [[ ! -f "$model" ]]; then
 fi
 mkdir -p "$work"
 cd "$work"
+export CADINSPECT_CACHE_DIR=$work/model-cache
 # One gantry view from 600 mm, a 400-ray fan every 0.45 mm: 1.02 M points on 127 faces.
 cat > sensor.yaml <<'EOF'
 points_per_profile: 400
@@ -37,12 +39,15 @@ EOF
 if [[ ! -f scan.ply ]]; then
   "$bin" simulate --cad "$model" --sensor sensor.yaml --seed 1 --out scan.ply --truth truth.json >/dev/null
 fi
-set +e
-/usr/bin/time -v "$bin" inspect --cad "$model" --scan scan.ply --tolerances tolerances.yaml --out result --report csv,json \
-  >inspect.out 2>inspect.err
-code=$?
-set -e
-echo "exit code $code ($(grep '^verdict:' inspect.out))"
-grep -E "^\[I\] times:" inspect.err | sed 's/^\[I\] /stages: /'
-grep -E "Elapsed \(wall clock\)|Maximum resident set size|User time|System time|Percent of CPU" inspect.err | sed 's/^\t//'
+for run in cold warm; do
+  [[ $run == cold ]] && rm -rf "$CADINSPECT_CACHE_DIR"
+  set +e
+  /usr/bin/time -v "$bin" inspect --cad "$model" --scan scan.ply --tolerances tolerances.yaml --out result --report csv,json \
+    >inspect.out 2>inspect.err
+  code=$?
+  set -e
+  echo "$run model cache: exit code $code ($(grep '^verdict:' inspect.out))"
+  grep -E "^\[I\] times:" inspect.err | sed 's/^\[I\] /  stages: /'
+  grep -E "Elapsed \(wall clock\)|Maximum resident set size|User time|System time|Percent of CPU" inspect.err | sed 's/^\t/  /'
+done
 echo "points: $(grep -c '' result/points.csv) rows in points.csv; work dir $work"

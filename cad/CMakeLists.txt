@@ -13,6 +13,7 @@ cadinspect_add_library(NAME cad
     mesh_io.cpp
     mesh_io_ply_obj.cpp
     mesh_io_write.cpp
+    model_cache.cpp
     nurbs_surface.cpp
     projection.cpp
     trim_region.cpp

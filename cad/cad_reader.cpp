@@ -8,8 +8,10 @@
 
 #include "cad/mesh_faces.h"
 #include "cad/mesh_io.h"
+#include "cad/model_cache.h"
 #include "cad/occt_reader.h"
 #include "common/file_parse.h"
+#include "common/logging.h"
 
 namespace cadinspect {
 
@@ -58,6 +60,7 @@ std::string CadReadSummary::BriefReport() const {
   s << ", " << num_triangles << " triangles";
   if (chord_tolerance_mm > 0.0) s << " (chord " << chord_tolerance_mm << " mm)";
   s << ", " << read_seconds + tessellate_seconds + convert_seconds << " s";
+  if (from_cache) s << " (from the model cache)";
   if (!warnings.empty()) s << ", " << warnings.size() << " warnings";
   return s.str();
 }
@@ -73,7 +76,8 @@ std::string CadReadSummary::FullReport() const {
     << "chord_tolerance_mm: " << chord_tolerance_mm << "\n"
     << "read_seconds: " << read_seconds << "\n"
     << "tessellate_seconds: " << tessellate_seconds << "\n"
-    << "convert_seconds: " << convert_seconds << "\n";
+    << "convert_seconds: " << convert_seconds << "\n"
+    << "from_cache: " << (from_cache ? "true" : "false") << "\n";
   for (const std::string& w : warnings) s << "warning: " << w << "\n";
   return s.str();
 }
@@ -155,16 +159,36 @@ Status ReadCadModel(const std::string& path, const CadReadOptions& options, CadM
     s.message = error;
     return Status::InvalidArgument(error);
   }
-  switch (DetectKind(path)) {
-    case Kind::kIges: return ReadOcctFile(path, OcctFormat::kIges, options, model, &s, progress);
-    case Kind::kStep: return ReadOcctFile(path, OcctFormat::kStep, options, model, &s, progress);
-    case Kind::kMesh: return ReadMeshModel(path, options, model, &s);
-    case Kind::kUnknown: break;
+  const auto start = std::chrono::steady_clock::now();
+  uint64_t key = 0;
+  const bool cached = !options.cache_dir.empty() && CadCacheKey(path, options, &key, nullptr);
+  if (cached) {
+    std::string why;
+    if (LoadCachedCadModel(options.cache_dir, key, model, &s, &why)) {
+      model->path = path;
+      s.from_cache = true;
+      s.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return Status::Ok();
+    }
+    if (!why.empty()) CI_LOG(kWarning) << "CAD model cache: " << why << ": reading " << path << " again";
   }
-  s.termination = CadReadTermination::kFailed;
-  s.message = path + ": not a CAD model this program reads (IGES .igs/.iges, STEP .stp/.step, "
-                     "meshes .stl/.ply/.obj)";
-  return Status::InvalidInput(s.message);
+  Status status;
+  switch (DetectKind(path)) {
+    case Kind::kIges: status = ReadOcctFile(path, OcctFormat::kIges, options, model, &s, progress); break;
+    case Kind::kStep: status = ReadOcctFile(path, OcctFormat::kStep, options, model, &s, progress); break;
+    case Kind::kMesh: status = ReadMeshModel(path, options, model, &s); break;
+    case Kind::kUnknown:
+      s.termination = CadReadTermination::kFailed;
+      s.message = path + ": not a CAD model this program reads (IGES .igs/.iges, STEP .stp/.step, "
+                         "meshes .stl/.ply/.obj)";
+      return Status::InvalidInput(s.message);
+  }
+  if (status.ok() && cached) {
+    if (Status saved = SaveCachedCadModel(options.cache_dir, key, *model, s); !saved.ok())
+      CI_LOG(kWarning) << "CAD model cache: " << saved.message() << " (the model is read from " << path
+                       << " every time)";
+  }
+  return status;
 }
 
 }  // namespace cadinspect

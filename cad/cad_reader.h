@@ -23,6 +23,10 @@ struct CadReadOptions {
   // STL region growing: neighbouring triangles whose normals differ by more than this start a
   // new face, degrees; in (0, 180).
   double feature_angle_deg = 30.0;
+  // Directory of cached read models (cad/model_cache.h): a file read before with the same
+  // options is loaded from there. "" (the default): read the file every time. The commands
+  // use DefaultCadCacheDirectory().
+  std::string cache_dir;
   bool Check(std::string* error) const;
 };
 
@@ -48,6 +52,7 @@ struct CadReadSummary {
   double read_seconds = 0.0;          // parsing and transfer (IGES/STEP) or mesh reading
   double tessellate_seconds = 0.0;    // meshing (IGES/STEP) or region growing (meshes)
   double convert_seconds = 0.0;       // faces to NURBS, trims, areas (IGES/STEP)
+  bool from_cache = false;            // loaded from CadReadOptions::cache_dir (read_seconds: the load)
   // One line: termination, format, faces, unsupported, triangles, seconds.
   std::string BriefReport() const;
   // Every figure and every warning, one per line.

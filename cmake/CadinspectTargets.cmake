@@ -23,7 +23,8 @@ function(cadinspect_add_library)
 endfunction()
 
 # cadinspect_add_test(module file SOURCES ... [DEPS ...] [LABELS ...])
-# Declares test executable <module>_<file> and CTest test "<module>/<file>".
+# Declares test executable <module>_<file> and CTest test "<module>/<file>". Tests read CAD
+# files afresh (CADINSPECT_CACHE_DIR=off) unless they name a model cache themselves.
 function(cadinspect_add_test module file)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   set(target ${module}_${file})
@@ -31,6 +32,6 @@ function(cadinspect_add_test module file)
   target_link_libraries(${target} PRIVATE cadinspect::testing ${ARG_DEPS})
   add_test(NAME ${module}/${file} COMMAND ${target})
   set_tests_properties(${module}/${file} PROPERTIES
-    ENVIRONMENT "CADINSPECT_FIXTURE_DIR=${CADINSPECT_FIXTURE_DIR};CADINSPECT_SHARED_DIR=${CADINSPECT_SHARED_DIR};CADINSPECT_BIN=$<TARGET_FILE:cadinspect>"
+    ENVIRONMENT "CADINSPECT_FIXTURE_DIR=${CADINSPECT_FIXTURE_DIR};CADINSPECT_SHARED_DIR=${CADINSPECT_SHARED_DIR};CADINSPECT_BIN=$<TARGET_FILE:cadinspect>;CADINSPECT_CACHE_DIR=off"
     LABELS "${module};${ARG_LABELS}")
 endfunction()

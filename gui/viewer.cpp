@@ -13,6 +13,7 @@
 #include <mutex>
 #include <thread>
 
+#include "cad/model_cache.h"
 #include "common/logging.h"
 #include "gui/main_window.h"
 #include "reports/result_files.h"
@@ -43,7 +44,9 @@ std::unique_ptr<CadModel> ReadModelOrNull(const std::string& path) {
   if (path.empty()) return nullptr;
   auto model = std::make_unique<CadModel>();
   CadReadSummary summary;
-  const Status s = ReadCadModel(path, CadReadOptions{}, model.get(), &summary);
+  CadReadOptions options;
+  options.cache_dir = DefaultCadCacheDirectory();
+  const Status s = ReadCadModel(path, options, model.get(), &summary);
   if (!s.ok()) {
     CI_LOG(kWarning) << "viewer: CAD model not shown: " << s.message();
     return nullptr;

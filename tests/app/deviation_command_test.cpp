@@ -119,6 +119,26 @@ TEST(DeviationCommand, SignedDistancesToAStepPart) {
   ExpectMatchesProbes(dir + "/dev.csv", probes);
 }
 
+// With a model cache (what a user's run has, $HOME/.cache/cadinspect by default) the second
+// run loads the STEP part from it and writes the same CSV byte for byte.
+TEST(DeviationCommand, SecondRunLoadsTheModelFromTheCache) {
+  const std::string dir = DataDir();
+  const std::string step = dir + "/box_with_hole.step";
+  ASSERT_TRUE(testing::WriteStep(testing::BoxWithHole(), step));
+  const std::vector<Probe> probes = Probes(1.0);
+  const std::string scan = WriteScan(dir, probes);
+  const std::string run = "CADINSPECT_CACHE_DIR=" + dir + "/cache " + testing::CadinspectBinary() +
+                          " deviation --cad " + step + " --scan " + scan + " --max-distance 5 --out " + dir;
+  const auto first = testing::RunCommand(run + "/first.csv");
+  const auto second = testing::RunCommand(run + "/second.csv");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_THAT(first.out, ::testing::Not(HasSubstr("model cache")));
+  EXPECT_THAT(second.out, HasSubstr("(model cache)"));
+  EXPECT_EQ(testing::ReadFile(dir + "/first.csv"), testing::ReadFile(dir + "/second.csv"));
+  ExpectMatchesProbes(dir + "/second.csv", probes);
+}
+
 TEST(DeviationCommand, ScanUnitsAreHonoured) {
   const std::string dir = DataDir();
   const std::string step = dir + "/box_with_hole.step";
