@@ -22,14 +22,12 @@ constexpr int kCsvColumns = 9;
 constexpr const char* kKindNames[] = {"surface", "speckle", "multipath", "clutter"};
 
 // Fixed 6 decimals (1 nm): stable text for per-point values; "nan" when not finite.
-void AppendFixed(std::string* out, double v) {
+void AppendFixedOrNan(std::string* out, double v) {
   if (!std::isfinite(v)) {
     out->append("nan");
     return;
   }
-  char buffer[64];
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), v, std::chars_format::fixed, 6);
-  out->append(buffer, ptr);
+  cadinspect::AppendFixed(out, v, 6);
 }
 
 Json MatrixRows(const RigidTransform& t) {
@@ -69,13 +67,13 @@ std::string CsvText(const ScanTruth& truth) {
   for (size_t i = 0; i < truth.points.size(); ++i) {
     const PointTruth& p = truth.points[i];
     out.append(std::to_string(i)).append(",").append(std::to_string(p.face_id)).append(",");
-    AppendFixed(&out, p.true_deviation_mm);
+    AppendFixedOrNan(&out, p.true_deviation_mm);
     out.append(",");
-    AppendFixed(&out, p.measured_deviation_mm);
+    AppendFixedOrNan(&out, p.measured_deviation_mm);
     out.append(",").append(ToString(p.kind));
     for (int k = 0; k < 3; ++k) {
       out.append(",");
-      AppendFixed(&out, p.foot_in_cad[k]);
+      AppendFixedOrNan(&out, p.foot_in_cad[k]);
     }
     out.append(",").append(std::to_string(p.view)).append("\n");
   }

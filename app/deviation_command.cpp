@@ -25,6 +25,7 @@
 #include "cad/model_cache.h"
 #include "cad/projection.h"
 #include "common/atomic_file.h"
+#include "common/file_parse.h"
 
 namespace cadinspect {
 namespace {
@@ -35,24 +36,6 @@ void Append(std::string* out, double value, std::chars_format format, int precis
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, format, precision);
   out->append(buffer, result.ptr);
-}
-
-// value to 9 decimals: as std::to_chars(fixed, 9) but through integers, ~5x faster (the CSV's
-// formatting was half of its writing time). Rounding value * 1e9 first can move the last
-// digit by one (1e-9 mm) for values within 1e-4 of a half unit; |value| >= 1e9 mm goes
-// through to_chars.
-void AppendFixed9(std::string* out, double value) {
-  if (!(std::abs(value) < 1e9)) return Append(out, value, std::chars_format::fixed, 9);
-  const long long scaled = std::llround(value * 1e9);
-  if (scaled < 0 || std::signbit(value)) out->push_back('-');
-  const unsigned long long magnitude = static_cast<unsigned long long>(scaled < 0 ? -scaled : scaled);
-  char buffer[32];
-  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), magnitude / 1000000000ULL).ptr);
-  unsigned long long fraction = magnitude % 1000000000ULL;
-  char digits[10];
-  digits[0] = '.';
-  for (int k = 9; k >= 1; --k, fraction /= 10) digits[k] = static_cast<char>('0' + fraction % 10);
-  out->append(digits, 10);
 }
 
 void AppendRow(std::string* out, size_t index, const SurfaceProjection& r) {
@@ -66,7 +49,7 @@ void AppendRow(std::string* out, size_t index, const SurfaceProjection& r) {
   }
   for (double mm : {r.signed_distance_mm, r.foot.x(), r.foot.y(), r.foot.z()}) {
     out->push_back(',');
-    AppendFixed9(out, mm);
+    AppendFixed(out, mm, 9);
   }
   for (double t : {r.uv.x(), r.uv.y()}) {
     out->push_back(',');

@@ -33,7 +33,10 @@ void AppendNumber(std::string* out, double v, std::chars_format format, int prec
   const auto res = std::to_chars(buf, buf + sizeof(buf), v, format, precision);
   out->append(buf, res.ptr);
 }
-void AppendMm(std::string* out, double v) { AppendNumber(out, v, std::chars_format::fixed, 6); }
+void AppendMm(std::string* out, double v) {
+  if (!std::isfinite(v) || v == 0.0) return AppendNumber(out, v, std::chars_format::fixed, 6);
+  AppendFixed(out, v, 6);
+}
 void AppendG(std::string* out, double v) { AppendNumber(out, v, std::chars_format::general, 9); }
 
 // Serialises any nlohmann json with floats as %.12g (null when not finite) and fixed key order.
