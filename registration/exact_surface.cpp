@@ -1,5 +1,6 @@
 // The exact-NURBS SurfaceModel (kept apart from the tessellation one so that code using only
 // the tessellation does not link the projector).
+#include <algorithm>
 #include <cmath>
 
 #include "cad/cad_model.h"
@@ -12,17 +13,27 @@ namespace {
 class ExactSurface : public SurfaceModel {
  public:
   explicit ExactSurface(const CadProjector& projector) : projector_(projector) {}
+  // In rounds of 64 k points, reusing one projection buffer: projecting all at once into a
+  // fresh 90 MB buffer per million points cost 0.4 s more in the registration's final
+  // residuals (page faults, and results written all over it).
   void Closest(const std::vector<Eigen::Vector3d>& points, double max_distance_mm,
                std::vector<SurfacePoint>* out) const override {
-    std::vector<SurfaceProjection> proj;
-    projector_.ProjectBatch(points, max_distance_mm, &proj);
+    constexpr size_t kRound = size_t{1} << 16;
     out->assign(points.size(), SurfacePoint{});
-    for (size_t i = 0; i < points.size(); ++i) {
-      const SurfaceProjection& p = proj[i];
-      if (!p.found() || !std::isfinite(p.signed_distance_mm)) continue;
-      const double d = (points[i] - p.foot).norm();
-      if (d > max_distance_mm) continue;
-      (*out)[i] = {p.foot, p.normal, d, true, p.on_boundary};
+    std::vector<Eigen::Vector3d> round_points;
+    std::vector<SurfaceProjection> proj;
+    for (size_t first = 0; first < points.size(); first += kRound) {
+      const size_t last = std::min(points.size(), first + kRound);
+      round_points.assign(points.begin() + static_cast<std::ptrdiff_t>(first),
+                          points.begin() + static_cast<std::ptrdiff_t>(last));
+      projector_.ProjectBatch(round_points, max_distance_mm, &proj);
+      for (size_t k = 0; k < proj.size(); ++k) {
+        const SurfaceProjection& p = proj[k];
+        if (!p.found() || !std::isfinite(p.signed_distance_mm)) continue;
+        const double d = (round_points[k] - p.foot).norm();
+        if (d > max_distance_mm) continue;
+        (*out)[first + k] = {p.foot, p.normal, d, true, p.on_boundary};
+      }
     }
   }
   Eigen::AlignedBox3d BoundingBox() const override { return projector_.model().BoundingBox(); }
