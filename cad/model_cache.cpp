@@ -203,15 +203,24 @@ std::string EntryPath(const std::string& dir, uint64_t key) {
   return (fs::path(dir) / (std::string(name) + kExtension)).string();
 }
 
-// Removes the least recently used entries beyond kMaxCachedModels (loading touches an entry).
+// Removes the least recently used entries beyond kMaxCachedModels or kMaxCacheBytes (loading
+// touches an entry); the most recent entry always stays.
 void Prune(const std::string& dir) {
   std::error_code ec;
-  std::vector<std::pair<fs::file_time_type, fs::path>> entries;
+  struct Entry {
+    fs::file_time_type used;
+    uintmax_t bytes;
+    fs::path path;
+  };
+  std::vector<Entry> entries;
   for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == kExtension) entries.emplace_back(e.last_write_time(ec), e.path());
-  if (entries.size() <= static_cast<size_t>(kMaxCachedModels)) return;
-  std::sort(entries.begin(), entries.end());
-  for (size_t i = 0; i + kMaxCachedModels < entries.size(); ++i) fs::remove(entries[i].second, ec);
+    if (e.path().extension() == kExtension) entries.push_back({e.last_write_time(ec), e.file_size(ec), e.path()});
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.used > b.used; });
+  uintmax_t total = 0;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    total += entries[i].bytes;
+    if (i > 0 && (i >= static_cast<size_t>(kMaxCachedModels) || total > kMaxCacheBytes)) fs::remove(entries[i].path, ec);
+  }
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 // cache format version and the running executable (path, size, modification time): a rebuilt
 // or different program never uses a model another build made. An entry that is truncated,
 // corrupt or of another key is a miss (the file is read and the entry rewritten). At most
-// kMaxCachedModels entries are kept; the least recently used go first.
+// kMaxCachedModels entries and kMaxCacheBytes are kept; the least recently used go first.
 
 #include <cstdint>
 #include <string>
@@ -21,6 +21,7 @@
 namespace cadinspect {
 
 constexpr int kMaxCachedModels = 16;
+constexpr uintmax_t kMaxCacheBytes = uintmax_t{1} << 30;  // 1 GiB (NIST CTC-02: 6 MB)
 
 // $CADINSPECT_CACHE_DIR ("off" turns caching off), else $XDG_CACHE_HOME/cadinspect, else
 // $HOME/.cache/cadinspect; "" when caching is off or no directory is known.
