@@ -31,11 +31,12 @@ std::string IsoDateUtc(int64_t seconds) {
 
 namespace {
 
-// The CAD model, with the reader's warnings logged.
+// The CAD model, with the reader's summary and warnings logged.
 Status ReadModel(const std::string& cad_path, const CadReadOptions& cad_options, CadModel* model,
                  Progress* progress) {
   CadReadSummary cad_summary;
   if (Status s = ReadCadModel(cad_path, cad_options, model, &cad_summary, progress); !s.ok()) return s;
+  CI_LOG(kInfo) << cad_path << ": " << cad_summary.BriefReport();
   for (const std::string& w : cad_summary.warnings) CI_LOG(kWarning) << cad_path << ": " << w;
   return Status::Ok();
 }
