@@ -1,5 +1,6 @@
 #include "inspect/inspection.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <chrono>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "cad/closest_point.h"
+#include "common/file_parse.h"
 #include "common/logging.h"
 #include "segmentation/knn_index.h"
 
@@ -214,27 +216,35 @@ Status InspectLabelledPoints(const InspectionOptions& options, const CadModel& m
   result->reasons.clear();
   const size_t n = points_in_cad.size();
   const bool have_mask = registration.inlier_mask.size() == n;
-  result->points.assign(n, PointRecord{});
+  // One 120-byte record per point (120 MB per million, on huge pages: fewer page faults),
+  // filled in parallel; the per-face index lists afterwards, in point order.
+  result->points.clear();
+  result->points.reserve(n);
+  AdviseHugePages(result->points.data(), n * sizeof(PointRecord));
+  result->points.resize(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      const PointLabel& l = labelling.labels[i];
+      PointRecord& r = result->points[i];
+      r.p_in_cad = points_in_cad[i];
+      r.reason = l.reason;
+      r.face_id = l.reason == LabelReason::kLabelled ? l.face_id : 0;
+      r.nearest_face_id = l.nearest_face_id;
+      r.deviation_mm = l.signed_distance_mm;
+      r.foot_in_cad = l.foot;
+      r.normal_angle_deg = l.angle_deg;
+      r.point_gaussian_curvature = l.point_gaussian_curvature;
+      r.point_mean_curvature = l.point_mean_curvature;
+      r.surface_gaussian_curvature = l.surface_gaussian_curvature;
+      r.surface_mean_curvature = l.surface_mean_curvature;
+      r.registration_inlier = have_mask && registration.inlier_mask[i] != 0;
+      r.status = PointStatus::kUnlabelled;
+    }
+  });
   std::vector<std::vector<size_t>> by_face(model.faces.size());
   for (size_t i = 0; i < n; ++i) {
-    const PointLabel& l = labelling.labels[i];
-    PointRecord& r = result->points[i];
-    r.p_in_cad = points_in_cad[i];
-    r.reason = l.reason;
-    r.face_id = l.reason == LabelReason::kLabelled ? l.face_id : 0;
-    r.nearest_face_id = l.nearest_face_id;
-    r.deviation_mm = l.signed_distance_mm;
-    r.foot_in_cad = l.foot;
-    r.normal_angle_deg = l.angle_deg;
-    r.point_gaussian_curvature = l.point_gaussian_curvature;
-    r.point_mean_curvature = l.point_mean_curvature;
-    r.surface_gaussian_curvature = l.surface_gaussian_curvature;
-    r.surface_mean_curvature = l.surface_mean_curvature;
-    r.registration_inlier = have_mask && registration.inlier_mask[i] != 0;
-    r.status = PointStatus::kUnlabelled;
-    if (r.face_id >= 1 && static_cast<size_t>(r.face_id) <= model.faces.size()) {
-      by_face[static_cast<size_t>(r.face_id - 1)].push_back(i);
-    }
+    const int id = result->points[i].face_id;
+    if (id >= 1 && static_cast<size_t>(id) <= model.faces.size()) by_face[static_cast<size_t>(id - 1)].push_back(i);
   }
   // Out-of-band deviations are confirmed against the whole CAD: a nearer other face means a
   // wrong label, not a defect.
