@@ -26,6 +26,16 @@ double Seconds(Clock::time_point since) {
 }
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+// Every this-many-th point of a thread is timed (clock reads cost ~1.5 % of the loop when
+// done for every point); the sampled points are spread over the whole cloud.
+constexpr size_t kTimingStride = 16;
+// The first candidate search reaches this many times (ambiguity margin + 4 sensor sigmas):
+// a face's own points (within 4 sigma of it, 99.99 %) are decided by it with room for their
+// rivals; points farther off (defects, outliers near the surface, edges where no face
+// agrees) search again out to the outlier distance. Speed only: the labels are the same.
+constexpr double kFirstRadiusFactor = 2.0;
+// Rounding allowance of the first-radius test (distances are ~1 mm, rounded to ~1e-16 mm).
+constexpr double kRadiusSlackMm = 1e-9;
 // Points of the strided subsample on which the median distance (pose check) is measured:
 // the median of 20 000 points is within ~1 % (1 sigma) of the whole cloud's.
 constexpr size_t kMedianSample = 20000;
@@ -43,7 +53,10 @@ struct Scratch {
   std::vector<uint32_t> indices;
   std::vector<float> sq_distances;
   std::vector<Eigen::Vector3d> neighbours;
+  // CPU time of the sampled points (every kTimingStride-th of this thread) in the
+  // neighbourhood fit and in the rest of the labelling: their ratio splits the loop's time.
   double neighbourhood_cpu = 0.0, labelling_cpu = 0.0;
+  size_t labelled_points = 0;
   // The previous k-NN query of this thread (points come in Morton order, so it is near):
   // its k-th distance plus the step to the next query bounds that one's k-th distance.
   Eigen::Vector3d previous_query = Eigen::Vector3d::Zero();
@@ -55,27 +68,38 @@ class Labeller {
  public:
   Labeller(const SegmentationOptions& o, const CadProjector& projector, const Inputs& in,
            const KnnIndex* knn)
-      : o_(o), projector_(projector), prepared_(PrepareFaces(projector.model())), in_(in), knn_(knn) {}
+      : o_(o),
+        projector_(projector),
+        prepared_(PrepareFaces(projector.model())),
+        in_(in),
+        knn_(knn),
+        first_radius_mm_(std::min(o.outlier_distance_mm,
+                                  kFirstRadiusFactor * (o.ambiguity_margin_mm + 4.0 * o.local_fit.sensor_sigma_mm))) {}
 
   void Label(size_t i, Scratch* s, PointLabel* out) const {
     const Eigen::Vector3d& p = in_.points[i];
     *out = PointLabel();
     if (!p.allFinite()) return;  // kOutlier, no data
-    const Clock::time_point t0 = Clock::now();
-    FindFaceCandidates(projector_, prepared_, o_.projection, p, o_.outlier_distance_mm, &s->hits,
-                       &s->candidates);
+    const bool timed = s->labelled_points++ % kTimingStride == 0;
+    const Clock::time_point t0 = timed ? Clock::now() : Clock::time_point();
+    // The faces within first_radius_mm_ first (the rule's outcome on them is final unless the
+    // fit is reliable and no face among them qualifies with room for a rival, see below),
+    // then, if needed, all within the outlier distance.
+    Candidates(p, first_radius_mm_, s);
+    bool complete = first_radius_mm_ >= o_.outlier_distance_mm;
     auto& c = s->candidates;
-    c.erase(std::remove_if(c.begin(), c.end(),
-                           [&](const FaceCandidate& f) { return !(f.distance_mm <= o_.outlier_distance_mm); }),
-            c.end());
+    if (c.empty() && !complete) {
+      Candidates(p, o_.outlier_distance_mm, s);
+      complete = true;
+    }
     if (c.empty()) {
-      s->labelling_cpu += Seconds(t0);
+      if (timed) s->labelling_cpu += Seconds(t0);
       return;  // kOutlier: no face within the outlier distance
     }
-    const Clock::time_point t1 = Clock::now();
+    const Clock::time_point t1 = timed ? Clock::now() : Clock::time_point();
     const LocalSurfaceEstimate fit = Fit(i, s);
-    const Clock::time_point t2 = Clock::now();
-    s->neighbourhood_cpu += std::chrono::duration<double>(t2 - t1).count();
+    const Clock::time_point t2 = timed ? Clock::now() : Clock::time_point();
+    if (timed) s->neighbourhood_cpu += std::chrono::duration<double>(t2 - t1).count();
 
     out->fit_status = fit.status;
     out->fit_rms_mm = fit.fit_rms_mm;
@@ -88,16 +112,16 @@ class Labeller {
             : nullptr;
 
     int chosen = -1, rival = -1;
-    for (size_t k = 0; k < c.size() && fit.reliable(); ++k) {
-      if (!Qualifies(p, fit, origin, c[k])) continue;
-      if (chosen < 0) {
-        chosen = static_cast<int>(k);
-      } else if (c[k].distance_mm - c[chosen].distance_mm < o_.ambiguity_margin_mm) {
-        rival = static_cast<int>(k);
-        break;
-      } else {
-        break;  // sorted by distance: no later face can be a rival
-      }
+    Choose(p, fit, origin, c, &chosen, &rival);
+    // The candidates within the first radius are the nearest of all (a prefix of them, in the
+    // same order). Every path of the rule below reads only a prefix that ends within it when
+    // the fit is unreliable (record: the nearest) or when a face qualifies there and a rival,
+    // within ambiguity_margin_mm of it, would be too. Otherwise (nothing qualifies there: a
+    // farther face may, or the distance-only rule applies) the rule runs on all of them.
+    if (!complete && fit.reliable() &&
+        !(chosen >= 0 && c[chosen].distance_mm + o_.ambiguity_margin_mm < first_radius_mm_ - kRadiusSlackMm)) {
+      Candidates(p, o_.outlier_distance_mm, s);
+      Choose(p, fit, origin, c, &chosen, &rival);
     }
     const bool spike = fit.reliable() && std::abs(fit.point_residual_mm) > o_.max_point_residual_mm;
     const int near_only = (chosen < 0 && !spike && fit.reliable()) ? DistanceOnly(p, origin, c) : -1;
@@ -119,7 +143,7 @@ class Labeller {
       out->reason = LabelReason::kLabelled;
       out->face_id = record.face_id;
     }
-    s->labelling_cpu += std::chrono::duration<double>(t1 - t0).count() + Seconds(t2);
+    if (timed) s->labelling_cpu += std::chrono::duration<double>(t1 - t0).count() + Seconds(t2);
   }
 
  private:
@@ -155,6 +179,33 @@ class Labeller {
         return fit;
       }
       k = std::min(2 * k, static_cast<size_t>(o_.max_neighbours));
+    }
+  }
+
+  // The candidate faces within radius_mm of p (exact distance), nearest first.
+  void Candidates(const Eigen::Vector3d& p, double radius_mm, Scratch* s) const {
+    FindFaceCandidates(projector_, prepared_, o_.projection, p, radius_mm, &s->hits, &s->candidates);
+    auto& c = s->candidates;
+    c.erase(std::remove_if(c.begin(), c.end(), [&](const FaceCandidate& f) { return !(f.distance_mm <= radius_mm); }),
+            c.end());
+  }
+
+  // The paper's rule on candidates c (nearest first): the nearest face that qualifies
+  // (chosen, -1: none) and a qualifying one within ambiguity_margin_mm of it (rival, -1: none).
+  void Choose(const Eigen::Vector3d& p, const LocalSurfaceEstimate& fit, const Eigen::Vector3d* origin,
+              const std::vector<FaceCandidate>& c, int* chosen, int* rival) const {
+    *chosen = -1;
+    *rival = -1;
+    for (size_t k = 0; k < c.size() && fit.reliable(); ++k) {
+      if (!Qualifies(p, fit, origin, c[k])) continue;
+      if (*chosen < 0) {
+        *chosen = static_cast<int>(k);
+      } else if (c[k].distance_mm - c[*chosen].distance_mm < o_.ambiguity_margin_mm) {
+        *rival = static_cast<int>(k);
+        return;
+      } else {
+        return;  // sorted by distance: no later face can be a rival
+      }
     }
   }
 
@@ -241,6 +292,7 @@ class Labeller {
   const std::vector<PreparedFace> prepared_;
   const Inputs& in_;
   const KnnIndex* knn_;
+  const double first_radius_mm_;  // of the first candidate search
 };
 
 // Median unsigned tessellation distance over a strided subsample of the finite points

@@ -47,6 +47,7 @@ constexpr double kEdgeSuspectFraction = 0.8;
 // dynamic-size block kernels and was a fifth of the local fit's instructions).
 class Ldlt6 {
  public:
+  Ldlt6() = default;
   explicit Ldlt6(const Matrix6d& a) : m_(a) {
     for (int k = 0; k < 6; ++k) {
       int p = k;  // largest remaining diagonal entry (not yet updated, as in Eigen)
@@ -96,7 +97,7 @@ class Ldlt6 {
   }
 
  private:
-  Matrix6d m_;  // strict lower triangle: L; diagonal: D
+  Matrix6d m_ = Matrix6d::Zero();  // strict lower triangle: L; diagonal: D
   int perm_[6] = {0, 1, 2, 3, 4, 5};
 };
 
@@ -106,9 +107,9 @@ struct QuadricFit {
   Eigen::Matrix3d frame;  // columns e1, e2, n0
   double rho = 1.0;       // scale of (u, v): coefficients are for (u / rho, v / rho)
   Vector6d a = Vector6d::Zero();
-  // A^T A of the scaled problem (its inverse, the coefficient covariance in noise variances,
-  // is formed only for the final fit).
-  Matrix6d normal = Matrix6d::Zero();
+  // Factorisation of A^T A of the scaled problem (its inverse, the coefficient covariance in
+  // noise variances, is applied only for the final fit); set when used >= 6.
+  Ldlt6 normal;
   int used = 0;
   double rss = 0.0;
 };
@@ -164,21 +165,27 @@ bool FitMasked(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
     const Eigen::Vector3d d = q[i] - p;
     const Vector6d b = Basis(d.dot(e1) * inv_rho, d.dot(e2) * inv_rho);
     const double w = d.dot(n0);
-    // Fixed-size outer product: inlined and vectorised (rankUpdate goes through Eigen's
+    // The lower triangle only (all that Ldlt6 and the 3 x 3 LDLT below read), column by
+    // column as fixed-size segments: inlined and vectorised (rankUpdate goes through Eigen's
     // generic dynamic-size product kernel, the fit's hot spot).
-    normal.noalias() += b * b.transpose();
+    normal.col(0).noalias() += b(0) * b;
+    normal.col(1).tail<5>().noalias() += b(1) * b.tail<5>();
+    normal.col(2).tail<4>().noalias() += b(2) * b.tail<4>();
+    normal.col(3).tail<3>().noalias() += b(3) * b.tail<3>();
+    normal.col(4).tail<2>().noalias() += b(4) * b.tail<2>();
+    normal(5, 5) += b(5) * b(5);
     rhs += b * w;
     ww += w * w;
   }
+  normal.triangularView<Eigen::StrictlyUpper>() = normal.transpose();
   fit->used = m;
   fit->plane_only = true;
   fit->a.setZero();
-  fit->normal = normal;
   if (m >= 6) {
-    const Ldlt6 ldlt(normal);
-    const Vector6d pivots = ldlt.AbsPivots();
+    fit->normal = Ldlt6(normal);
+    const Vector6d pivots = fit->normal.AbsPivots();
     if (pivots.allFinite() && pivots.minCoeff() > kMinPivotRatio * pivots.maxCoeff()) {
-      fit->a = ldlt.Solve<1>(rhs);
+      fit->a = fit->normal.Solve<1>(rhs);
       fit->plane_only = false;
     }
   }
@@ -212,9 +219,15 @@ double MadBand(const std::vector<double>& r, const std::vector<char>& mask,
                const LocalFitOptions& options) {
   thread_local std::vector<double> abs_r;
   abs_r.clear();
+  size_t within = 0;  // masked residuals whose 1.4826 |r| does not exceed the sensor sigma
   for (size_t i = 0; i < r.size(); ++i) {
-    if (mask[i]) abs_r.push_back(std::abs(r[i]));
+    if (!mask[i]) continue;
+    abs_r.push_back(std::abs(r[i]));
+    within += 1.4826 * abs_r.back() <= options.sensor_sigma_mm;
   }
+  // The median is the (n/2 + 1)-th smallest: when that many are within, so is the median,
+  // and the band is the sensor's (the usual case) without selecting it.
+  if (!abs_r.empty() && within >= abs_r.size() / 2 + 1) return options.inlier_sigmas * options.sensor_sigma_mm;
   double mad_sigma = 0.0;
   if (!abs_r.empty()) {
     std::nth_element(abs_r.begin(), abs_r.begin() + abs_r.size() / 2, abs_r.end());
@@ -370,6 +383,36 @@ SurfaceDifferential DifferentialAt(const Eigen::Vector3d& p, const QuadricFit& f
   return ComputeDifferential(d);
 }
 
+// d(K, H) / d(a_1 .. a_5) of the fit at p (a_0 moves neither). With s = 1 / rho, h_u = a1 s,
+// h_v = a2 s, h_uu = 2 a3 s^2, h_uv = a4 s^2, h_vv = 2 a5 s^2 and W = 1 + h_u^2 + h_v^2, the
+// fundamental forms of p + u e1 + v e2 + h n0 at the origin give DifferentialAt's
+// K = (h_uu h_vv - h_uv^2) / W^2 and H = B / (2 W^1.5),
+// B = (1 + h_v^2) h_uu - 2 h_u h_v h_uv + (1 + h_u^2) h_vv (w.r.t. su x sv, as there).
+Eigen::Matrix<double, 2, 6> CurvatureJacobian(const QuadricFit& fit) {
+  const double s1 = 1.0 / fit.rho, s2 = s1 * s1;
+  const Vector6d& a = fit.a;
+  const double hu = a(1) * s1, hv = a(2) * s1;
+  const double huu = 2.0 * a(3) * s2, huv = a(4) * s2, hvv = 2.0 * a(5) * s2;
+  const double w = 1.0 + hu * hu + hv * hv;
+  const double w2 = w * w, w15 = w * std::sqrt(w);
+  const double k_num = huu * hvv - huv * huv;
+  const double h_num = (1.0 + hv * hv) * huu - 2.0 * hu * hv * huv + (1.0 + hu * hu) * hvv;
+  const double dk_dw = -2.0 * k_num / (w2 * w), dh_dw = -0.75 * h_num / (w15 * w);
+  const double half = 0.5 / w15;
+  // Partial derivatives by h_u, h_v, h_uu, h_uv, h_vv, then by a_j through them.
+  const double dk[5] = {dk_dw * 2.0 * hu, dk_dw * 2.0 * hv, hvv / w2, -2.0 * huv / w2, huu / w2};
+  const double dh[5] = {half * (2.0 * hu * hvv - 2.0 * hv * huv) + dh_dw * 2.0 * hu,
+                        half * (2.0 * hv * huu - 2.0 * hu * huv) + dh_dw * 2.0 * hv,
+                        half * (1.0 + hv * hv), half * (-2.0 * hu * hv), half * (1.0 + hu * hu)};
+  const double chain[5] = {s1, s1, 2.0 * s2, s2, 2.0 * s2};
+  Eigen::Matrix<double, 2, 6> jacobian = Eigen::Matrix<double, 2, 6>::Zero();
+  for (int j = 0; j < 5; ++j) {
+    jacobian(0, j + 1) = dk[j] * chain[j];
+    jacobian(1, j + 1) = dh[j] * chain[j];
+  }
+  return jacobian;
+}
+
 }  // namespace
 
 bool LocalFitOptions::Check(std::string* error) const {
@@ -422,15 +465,22 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
   if (!p.allFinite()) return out;
   thread_local std::vector<char> finite, mask, seed_mask, grown, edge_mask;
   thread_local std::vector<int> order;
+  thread_local std::vector<double> distance2;
   finite.resize(q.size());
+  distance2.resize(q.size());
   order.clear();
   for (size_t i = 0; i < q.size(); ++i) {
     finite[i] = q[i].allFinite();
-    if (finite[i]) order.push_back(static_cast<int>(i));
+    if (finite[i]) {
+      order.push_back(static_cast<int>(i));
+      distance2[i] = (q[i] - p).squaredNorm();
+    }
   }
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return (q[a] - p).squaredNorm() < (q[b] - p).squaredNorm();
-  });
+  // Nearest first, ties by position. k-NN neighbourhoods arrive sorted already.
+  const auto nearer = [&](int a, int b) {
+    return distance2[a] < distance2[b] || (distance2[a] == distance2[b] && a < b);
+  };
+  if (!std::is_sorted(order.begin(), order.end(), nearer)) std::sort(order.begin(), order.end(), nearer);
   const int num_finite = static_cast<int>(order.size());
   const double sigma = options.sensor_sigma_mm;
   const double band = options.inlier_sigmas * sigma;
@@ -440,6 +490,19 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
   mask = finite;
   if (!FitMasked(p, q, mask, sigma, &fit)) return out;  // kDegenerate, zero normal
   Shrink(p, q, options, 0.0, &mask, &fit);
+  // Cost of the chosen fit, computed when first compared and kept with it.
+  double fit_cost = -1.0;
+  const auto chosen_cost = [&] {
+    if (fit_cost < 0.0) fit_cost = Cost(p, q, finite, fit, band, sigma);
+    return fit_cost;
+  };
+  const auto keep_if_cheaper = [&](const QuadricFit& alternative) {
+    const double cost = Cost(p, q, finite, alternative, band, sigma);
+    if (cost < chosen_cost()) {
+      fit = alternative;
+      fit_cost = cost;
+    }
+  };
   // Seed and growth admit neighbours within kAdmitSigmas only: the first row of a face across
   // an edge lies a few sigma off the plane, and once admitted the quadric bends to keep it.
   const double admit = kAdmitSigmas / options.inlier_sigmas;
@@ -460,9 +523,7 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
         seeded = refit;
       }
       Shrink(p, q, options, 0.0, &seed_mask, &seeded);
-      if (Cost(p, q, finite, seeded, band, sigma) < Cost(p, q, finite, fit, band, sigma)) {
-        fit = seeded;
-      }
+      keep_if_cheaper(seeded);
     }
   }
   // 3. Still suspect (the seed straddled an edge): the best plane through p, then shrink with
@@ -472,9 +533,7 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
     QuadricFit edge_fit;
     if (FitMasked(p, q, edge_mask, sigma, &edge_fit)) {
       Shrink(p, q, options, band, &edge_mask, &edge_fit);
-      if (Cost(p, q, finite, edge_fit, band, sigma) < Cost(p, q, finite, fit, band, sigma)) {
-        fit = edge_fit;
-      }
+      keep_if_cheaper(edge_fit);
     }
   }
 
@@ -490,7 +549,7 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
     QuadricFit regrown;
     if (FitMasked(p, q, grown, sigma, &regrown)) {
       Shrink(p, q, options, band, &grown, &regrown);
-      if (Cost(p, q, finite, regrown, band, sigma) < Cost(p, q, finite, fit, band, sigma)) fit = regrown;
+      keep_if_cheaper(regrown);
     }
   }
 
@@ -514,18 +573,8 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
   // s^2 (A^T A)^-1, s^2 = max(sensor variance, residual variance).
   const int dof = std::max(1, fit.used - 6);
   const double s2 = std::max(options.sensor_sigma_mm * options.sensor_sigma_mm, fit.rss / dof);
-  Eigen::Matrix<double, 2, 6> jacobian = Eigen::Matrix<double, 2, 6>::Zero();
-  for (int j = 1; j < 6; ++j) {
-    const double step = 1e-6 * std::max(1.0, std::abs(fit.a(j)));
-    Vector6d a = fit.a;
-    a(j) += step;
-    const SurfaceDifferential moved = DifferentialAt(p, fit, a);
-    // The normal keeps its side for a tiny step, so K and H keep their reference.
-    const double flip = moved.normal.dot(diff.normal) < 0.0 ? -1.0 : 1.0;
-    jacobian(0, j) = (moved.gaussian_curvature - diff.gaussian_curvature) / step;
-    jacobian(1, j) = (flip * moved.mean_curvature - diff.mean_curvature) / step;
-  }
-  const Eigen::Matrix<double, 6, 2> solved = Ldlt6(fit.normal).Solve<2>(jacobian.transpose());
+  const Eigen::Matrix<double, 2, 6> jacobian = CurvatureJacobian(fit);
+  const Eigen::Matrix<double, 6, 2> solved = fit.normal.Solve<2>(jacobian.transpose());
   const Eigen::Matrix2d cov = s2 * jacobian * solved;
   out.gaussian_curvature_sigma = std::sqrt(std::max(0.0, cov(0, 0)));
   out.mean_curvature_sigma = std::sqrt(std::max(0.0, cov(1, 1)));

@@ -126,6 +126,45 @@ TEST(FitLocalSurface, NoiseSpreadMatchesTheReportedStandardErrors) {
   EXPECT_LT(worst_angle, 2.0);
 }
 
+TEST(FitLocalSurface, CurvatureErrorsOffCentreOnASphereMatchTheSpread) {
+  // 49 points over 3 x 3 mm of a sphere R = 6 mm, sigma 0.025 mm, evaluated one row and column
+  // in from a corner: the neighbourhood's PCA plane is tilted ~13 deg from the tangent plane
+  // at p, so the propagation must carry the slope terms of K and H (W = 1 + h_u^2 + h_v^2).
+  const double sigma = 0.025, r = 6.0;
+  const auto sphere = [&](double x, double y) { return std::sqrt(r * r - x * x - y * y) - r; };
+  std::vector<double> k, h, k_reported, h_reported;
+  for (int trial = 0; trial < 400; ++trial) {
+    const auto q = Patch(1.5, 7, sphere, sigma);
+    const LocalSurfaceEstimate e = FitLocalSurface(q[8], q, LocalFitOptions());
+    ASSERT_TRUE(e.reliable());
+    k.push_back(e.gaussian_curvature);
+    h.push_back(e.mean_curvature * (e.normal.z() > 0.0 ? 1.0 : -1.0));  // w.r.t. +z (outward)
+    k_reported.push_back(e.gaussian_curvature_sigma);
+    h_reported.push_back(e.mean_curvature_sigma);
+  }
+  const auto mean = [](const std::vector<double>& x) {
+    double m = 0.0;
+    for (double v : x) m += v / x.size();
+    return m;
+  };
+  const auto spread = [&](const std::vector<double>& x) {
+    const double m = mean(x);
+    double var = 0.0;
+    for (double v : x) var += (v - m) * (v - m) / (x.size() - 1);
+    return std::sqrt(var);
+  };
+  // K = 1/36, H = -1/6 w.r.t. the outward normal, up to the quadric's truncation of the
+  // sphere over the patch (its quartic term, ~0.01 mm at the far corner: a few per cent).
+  EXPECT_NEAR(mean(k), 1.0 / (r * r), 0.1 / (r * r));
+  EXPECT_NEAR(mean(h), -1.0 / r, 0.05 / r);
+  // As in the plane test: 400 trials pin a spread to 3.5 % (1 sigma); the reported error
+  // uses max(sensor, residual) variance and may exceed the truth a little.
+  EXPECT_GT(mean(k_reported), 0.8 * spread(k));
+  EXPECT_LT(mean(k_reported), 1.3 * spread(k));
+  EXPECT_GT(mean(h_reported), 0.8 * spread(h));
+  EXPECT_LT(mean(h_reported), 1.3 * spread(h));
+}
+
 TEST(FitLocalSurface, DuplicatedPointsAreDegenerateWithoutNaN) {
   const std::vector<Eigen::Vector3d> q(20, Eigen::Vector3d(1.0, 2.0, 3.0));
   const LocalSurfaceEstimate e = FitLocalSurface(q[0], q, LocalFitOptions());
