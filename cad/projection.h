@@ -91,6 +91,8 @@ class CadProjector {
 
   const MeshIndex& index() const { return *index_; }
   const CadModel& model() const { return model_; }
+  // The model's faces made ready for projection: prepared_faces()[id - 1] is face id's.
+  const std::vector<PreparedFace>& prepared_faces() const { return prepared_; }
 
  private:
   CadProjector(const CadModel& model, const ProjectionOptions& options, std::unique_ptr<MeshIndex> index);

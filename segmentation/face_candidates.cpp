@@ -45,13 +45,6 @@ void Finish(const Eigen::Vector3d& p, FaceCandidate* c) {
 
 }  // namespace
 
-std::vector<PreparedFace> PrepareFaces(const CadModel& model) {
-  std::vector<PreparedFace> prepared;
-  prepared.reserve(model.faces.size());
-  for (const Face& face : model.faces) prepared.emplace_back(face);
-  return prepared;
-}
-
 void FindFaceCandidates(const CadProjector& projector, const std::vector<PreparedFace>& prepared,
                         const ProjectionOptions& options, const Eigen::Vector3d& p,
                         double radius_mm, std::vector<ClosestPointHit>* hits,

@@ -33,14 +33,11 @@ struct FaceCandidate {
 // Faces with a tessellation triangle within radius_mm of p, projected onto their exact
 // surface (faces without one keep the triangle's closest point and normal, with curvatures
 // from their Primitive when they have one), sorted by distance_mm, nearest first.
-// prepared[id - 1] is the PreparedFace of face id (PrepareFaces); hits is scratch space
-// reused between calls.
+// prepared[id - 1] is the PreparedFace of face id (CadProjector::prepared_faces); hits is
+// scratch space reused between calls.
 void FindFaceCandidates(const CadProjector& projector, const std::vector<PreparedFace>& prepared,
                         const ProjectionOptions& options, const Eigen::Vector3d& p,
                         double radius_mm, std::vector<ClosestPointHit>* hits,
                         std::vector<FaceCandidate>* out);
-
-// One PreparedFace per face of model, in face order.
-std::vector<PreparedFace> PrepareFaces(const CadModel& model);
 
 }  // namespace cadinspect

@@ -70,7 +70,7 @@ class Labeller {
            const KnnIndex* knn)
       : o_(o),
         projector_(projector),
-        prepared_(PrepareFaces(projector.model())),
+        prepared_(projector.prepared_faces()),
         in_(in),
         knn_(knn),
         first_radius_mm_(std::min(o.outlier_distance_mm,
@@ -289,7 +289,7 @@ class Labeller {
 
   const SegmentationOptions& o_;
   const CadProjector& projector_;
-  const std::vector<PreparedFace> prepared_;
+  const std::vector<PreparedFace>& prepared_;  // the projector's
   const Inputs& in_;
   const KnnIndex* knn_;
   const double first_radius_mm_;  // of the first candidate search
