@@ -5,6 +5,7 @@
 
 #include "cad/cad_model.h"
 #include "cad/projection.h"
+#include "cad/spatial_order.h"
 #include "registration/surface_model.h"
 
 namespace cadinspect {
@@ -13,26 +14,28 @@ namespace {
 class ExactSurface : public SurfaceModel {
  public:
   explicit ExactSurface(const CadProjector& projector) : projector_(projector) {}
-  // In rounds of 64 k points, reusing one projection buffer: projecting all at once into a
-  // fresh 90 MB buffer per million points cost 0.4 s more in the registration's final
+  // In rounds of 64 k points taken in Morton order of the whole set (nearby queries together,
+  // as ProjectBatch would order them), reusing one projection buffer: projecting all at once
+  // into a fresh 90 MB buffer per million points cost 0.4 s more in the registration's final
   // residuals (page faults, and results written all over it).
   void Closest(const std::vector<Eigen::Vector3d>& points, double max_distance_mm,
                std::vector<SurfacePoint>* out) const override {
     constexpr size_t kRound = size_t{1} << 16;
     out->assign(points.size(), SurfacePoint{});
+    const std::vector<uint32_t> order = SpatialOrder(points);
     std::vector<Eigen::Vector3d> round_points;
     std::vector<SurfaceProjection> proj;
     for (size_t first = 0; first < points.size(); first += kRound) {
       const size_t last = std::min(points.size(), first + kRound);
-      round_points.assign(points.begin() + static_cast<std::ptrdiff_t>(first),
-                          points.begin() + static_cast<std::ptrdiff_t>(last));
+      round_points.resize(last - first);
+      for (size_t k = first; k < last; ++k) round_points[k - first] = points[order[k]];
       projector_.ProjectBatch(round_points, max_distance_mm, &proj);
       for (size_t k = 0; k < proj.size(); ++k) {
         const SurfaceProjection& p = proj[k];
         if (!p.found() || !std::isfinite(p.signed_distance_mm)) continue;
         const double d = (round_points[k] - p.foot).norm();
         if (d > max_distance_mm) continue;
-        (*out)[first + k] = {p.foot, p.normal, d, true, p.on_boundary};
+        (*out)[order[first + k]] = {p.foot, p.normal, d, true, p.on_boundary};
       }
     }
   }
