@@ -33,6 +33,16 @@ struct Piece {
 // Bisections of one mesh triangle at most (2^kMaxDepth pieces): a bound for huge triangles.
 constexpr int kMaxDepth = 24;
 
+// The first index in [from, last) of sorted keys whose key is >= key: doubling steps from
+// `from`, then a bisection of the last step.
+size_t GallopLowerBound(const std::vector<uint64_t>& keys, size_t from, size_t last, uint64_t key) {
+  if (from >= last || keys[from] >= key) return from;
+  size_t step = 1;  // keys[from + step / 2] < key throughout
+  while (step < last - from && keys[from + step] < key) step *= 2;
+  const size_t lo = from + step / 2 + 1, hi = std::min(last, from + step + 1);
+  return static_cast<size_t>(std::lower_bound(keys.begin() + lo, keys.begin() + hi, key) - keys.begin());
+}
+
 }  // namespace
 
 FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
@@ -68,13 +78,14 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
   }
   tbb::parallel_sort(entries.begin(), entries.end(),
                      [](const Entry& a, const Entry& b) { return a.key < b.key; });
-  std::vector<VoxelKey> voxels;
+  // Cell keys of the distinct voxels, face by face (each face's run sorted by cell).
+  std::vector<uint64_t> voxels;
   std::vector<uint32_t> starts;
   // Voxels of face f: [face_first[f], face_first[f + 1]) (faces without points: empty).
   std::vector<uint32_t> face_first(static_cast<size_t>(num_faces) + 2, 0);
   for (size_t i = 0; i < entries.size(); ++i) {
     if (i == 0 || !(entries[i].key == entries[i - 1].key)) {
-      voxels.push_back(entries[i].key);
+      voxels.push_back(entries[i].key.cell);
       starts.push_back(static_cast<uint32_t>(i));
       ++face_first[static_cast<size_t>(entries[i].key.face) + 1];
     }
@@ -82,9 +93,9 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
   starts.push_back(static_cast<uint32_t>(entries.size()));
   for (size_t f = 1; f < face_first.size(); ++f) face_first[f] += face_first[f - 1];
 
-  // The sample's own voxel first: on a covered face it almost always holds a foot within
-  // cell_mm, so the 26 neighbours are searched only near the coverage's edge.
-  static constexpr int kOrder[3] = {0, -1, 1};
+  // The sample's own voxel column first: on a covered face it almost always holds a foot
+  // within cell_mm, so the other columns are searched only near the coverage's edge. Whether
+  // a sample is covered does not depend on the order in which its 27 voxels are searched.
   // hint: the foot that covered the previous sample of the triangle, tried first (the next
   // sample lies a fraction of a cell away, so it usually covers that one too).
   auto covered = [&](int face, const Eigen::Vector3d& s, const Eigen::Vector3d** hint) {
@@ -92,22 +103,32 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
     if (*hint && (**hint - s).squaredNorm() <= r2) return true;
     int64_t x, y, z;
     cell_of(s, &x, &y, &z);
-    const auto first = voxels.begin() + face_first[static_cast<size_t>(face)];
-    const auto last = voxels.begin() + face_first[static_cast<size_t>(face) + 1];
-    for (int dx : kOrder) {
-      for (int dy : kOrder) {
-        for (int dz : kOrder) {
-          const VoxelKey key{face, Pack(x + dx, y + dy, z + dz)};
-          const auto it = std::lower_bound(first, last, key);
-          if (it == last || !(*it == key)) continue;
-          const size_t v = static_cast<size_t>(it - voxels.begin());
-          for (uint32_t e = starts[v]; e < starts[v + 1]; ++e) {
-            if ((feet[entries[e].point] - s).squaredNorm() <= r2) {
-              *hint = &feet[entries[e].point];
-              return true;
-            }
+    const size_t first = face_first[static_cast<size_t>(face)];
+    const size_t last = face_first[static_cast<size_t>(face) + 1];
+    // Cells z - 1, z, z + 1 of one (x, y) column have consecutive keys (z is the low field,
+    // and the mesh's corner margin keeps z - 1 >= 0): one search from `from`, then a walk.
+    auto column = [&](int64_t cx, int64_t cy, size_t* from) {
+      const uint64_t low = Pack(cx, cy, z - 1), high = low + 2;
+      size_t v = GallopLowerBound(voxels, *from, last, low);
+      *from = v;
+      for (; v < last && voxels[v] <= high; ++v) {
+        for (uint32_t e = starts[v]; e < starts[v + 1]; ++e) {
+          if ((feet[entries[e].point] - s).squaredNorm() <= r2) {
+            *hint = &feet[entries[e].point];
+            return true;
           }
         }
+      }
+      return false;
+    };
+    size_t from = first;
+    if (column(x, y, &from)) return true;
+    // The other eight columns in increasing key order, each search starting where the
+    // previous one ended (their keys are close: a short gallop, not a full bisection).
+    from = first;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        if ((dx != 0 || dy != 0) && column(x + dx, y + dy, &from)) return true;
       }
     }
     return false;

@@ -8,6 +8,10 @@
 #include <limits>
 #include <sstream>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "cad/nurbs_surface.h"
 
 namespace cadinspect {
@@ -202,6 +206,40 @@ bool FitMasked(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
   return true;
 }
 
+// FitMasked's results within one FitLocalSurface call (one p, one neighbourhood, one sigma),
+// by mask. The robust alternatives of a suspect fit often refit neighbours already fitted: a
+// quarter of the fits on the NIST CTC-02 scan, whose largest face carries 1.5 times the
+// configured sensor noise so that the chi-square test finds half its fits suspect. A cached
+// result is the very same computation's, so nothing downstream changes.
+class FitCache {
+ public:
+  void Clear() { used_ = 0; }
+  bool Fit(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
+           const std::vector<char>& mask, double sigma, QuadricFit* fit) {
+    for (size_t i = 0; i < used_; ++i) {
+      if (entries_[i].mask == mask) {
+        *fit = entries_[i].fit;
+        return entries_[i].ok;
+      }
+    }
+    if (used_ == entries_.size()) entries_.emplace_back();
+    Entry& e = entries_[used_++];
+    e.mask = mask;
+    e.ok = FitMasked(p, q, mask, sigma, &e.fit);
+    *fit = e.fit;
+    return e.ok;
+  }
+
+ private:
+  struct Entry {
+    std::vector<char> mask;
+    bool ok = false;
+    QuadricFit fit;
+  };
+  std::vector<Entry> entries_;  // [0, used_) valid; the rest keep their capacity
+  size_t used_ = 0;
+};
+
 // Residual of every neighbour (masked or not) from the fit, along the frame's n0.
 void Residuals(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
                const QuadricFit& fit, std::vector<double>* r) {
@@ -238,11 +276,12 @@ double MadBand(const std::vector<double>& r, const std::vector<char>& mask,
 
 // Drops the masked neighbours beyond the band (fixed_band > 0, else the MAD band) and refits
 // until the set settles. Only shrinks: letting the quadric win neighbours back would let it
-// bend round an edge, row by row, to take in the other face.
+// bend round an edge, row by row, to take in the other face. r: the residuals of the final
+// fit (those the last round computed, or computed anew when the rounds run out).
 void Shrink(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
-            const LocalFitOptions& options, double fixed_band, std::vector<char>* mask,
-            QuadricFit* fit) {
-  thread_local std::vector<double> r;
+            const LocalFitOptions& options, double fixed_band, FitCache* cache,
+            std::vector<char>* mask, QuadricFit* fit, std::vector<double>* residuals) {
+  std::vector<double>& r = *residuals;
   thread_local std::vector<char> next;
   for (int round = 0; round < 3; ++round) {
     Residuals(p, q, *fit, &r);
@@ -257,10 +296,11 @@ void Shrink(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
     }
     if (!changed) return;
     QuadricFit refit;
-    if (!FitMasked(p, q, next, options.sensor_sigma_mm, &refit)) return;
+    if (!cache->Fit(p, q, next, options.sensor_sigma_mm, &refit)) return;
     mask->swap(next);
     *fit = refit;
   }
+  Residuals(p, q, *fit, &r);
 }
 
 // Neighbours within band (+ 0.5 kappa d^2 for curvature, d the distance to p) of the plane
@@ -281,13 +321,13 @@ void PlaneBand(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
 // is a line (one scan line) or degenerate.
 bool SeedMask(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
               const std::vector<char>& finite, const std::vector<int>& order, double band,
-              double sigma, std::vector<char>* mask) {
+              double sigma, FitCache* cache, std::vector<char>* mask) {
   if (static_cast<int>(order.size()) < kSeedNeighbours) return false;
   thread_local std::vector<char> seed;
   seed.assign(q.size(), 0);
   for (int k = 0; k < kSeedNeighbours; ++k) seed[order[k]] = 1;
   QuadricFit plane;
-  if (!FitMasked(p, q, seed, sigma, &plane)) return false;
+  if (!cache->Fit(p, q, seed, sigma, &plane)) return false;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (int k = 0; k < kSeedNeighbours; ++k) centroid += q[order[k]];
   centroid /= kSeedNeighbours;
@@ -301,42 +341,80 @@ void BestPlaneThroughP(const Eigen::Vector3d& p, const std::vector<Eigen::Vector
                        const std::vector<char>& finite, const std::vector<int>& order,
                        const Eigen::Vector3d& fallback_normal, double band,
                        std::vector<char>* mask) {
-  thread_local std::vector<Eigen::Vector3d> normals, offsets;
-  thread_local std::vector<double> inv_limits;
+  // The hypotheses are held coordinate by coordinate, and every hypothesis's cost is
+  // accumulated at once per neighbour (vectorised across hypotheses). Each cost is the same
+  // sum, term for term and in the same order, as one hypothesis at a time with an early exit
+  // once it exceeds the best so far (a stopped sum could only have been larger): the first
+  // hypothesis of least cost wins as before.
+  thread_local std::vector<double> nx, ny, nz, cost, near_norm;
   thread_local std::vector<int> near;
-  normals.assign(1, fallback_normal);
+  nx.assign(1, fallback_normal.x());
+  ny.assign(1, fallback_normal.y());
+  nz.assign(1, fallback_normal.z());
   near.clear();
+  near_norm.clear();
   for (int i : order) {
-    if ((q[i] - p).norm() > 1e-9) near.push_back(i);
+    const double d = (q[i] - p).norm();
+    if (d > 1e-9) {
+      near.push_back(i);
+      near_norm.push_back(d);
+    }
     if (static_cast<int>(near.size()) == kHypothesisNeighbours) break;
   }
   for (size_t a = 0; a < near.size(); ++a) {
+    const Eigen::Vector3d da = q[near[a]] - p;
     for (size_t b = a + 1; b < near.size(); ++b) {
-      const Eigen::Vector3d da = q[near[a]] - p, db = q[near[b]] - p;
-      const Eigen::Vector3d c = da.cross(db);
-      if (c.norm() >= kMinPairSine * da.norm() * db.norm()) normals.push_back(c.normalized());
+      const Eigen::Vector3d c = da.cross(q[near[b]] - p);
+      const double c_norm = c.norm();
+      if (c_norm >= kMinPairSine * near_norm[a] * near_norm[b]) {
+        nx.push_back(c.x() / c_norm);  // c.normalized()
+        ny.push_back(c.y() / c_norm);
+        nz.push_back(c.z() / c_norm);
+      }
     }
   }
-  // Offsets from p and band limits do not depend on the hypothesis: computed once.
-  offsets.clear();
-  inv_limits.clear();
+  const size_t hypotheses = nx.size();
+  // Padded to whole SIMD pairs; the padding's costs are never read.
+  const size_t padded = (hypotheses + 1) & ~size_t{1};
+  nx.resize(padded, 0.0);
+  ny.resize(padded, 0.0);
+  nz.resize(padded, 0.0);
+  cost.assign(padded, 0.0);
+  double* const cost_h = cost.data();
+  const double* const nx_h = nx.data();
+  const double* const ny_h = ny.data();
+  const double* const nz_h = nz.data();
   for (size_t i = 0; i < q.size(); ++i) {
     if (!finite[i]) continue;
     const Eigen::Vector3d d = q[i] - p;
-    offsets.push_back(d);
-    inv_limits.push_back(1.0 / (band + 0.5 * kHypothesisCurvaturePerMm * d.squaredNorm()));
+    // Band limit of this neighbour (it does not depend on the hypothesis).
+    const double inv_limit = 1.0 / (band + 0.5 * kHypothesisCurvaturePerMm * d.squaredNorm());
+    const double x = d.x(), y = d.y(), z = d.z();
+#ifdef __SSE2__
+    // Two hypotheses per instruction, the scalar loop's operations in its order (no FMA).
+    const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y), vz = _mm_set1_pd(z);
+    const __m128d vinv = _mm_set1_pd(inv_limit), one = _mm_set1_pd(1.0);
+    for (size_t h = 0; h < padded; h += 2) {
+      const __m128d dot = _mm_add_pd(_mm_add_pd(_mm_mul_pd(vx, _mm_loadu_pd(nx_h + h)),
+                                                _mm_mul_pd(vy, _mm_loadu_pd(ny_h + h))),
+                                     _mm_mul_pd(vz, _mm_loadu_pd(nz_h + h)));
+      const __m128d t = _mm_mul_pd(dot, vinv);
+      // min(t^2, 1): equal to std::min but for which of two equal values it returns.
+      _mm_storeu_pd(cost_h + h, _mm_add_pd(_mm_loadu_pd(cost_h + h), _mm_min_pd(_mm_mul_pd(t, t), one)));
+    }
+#else
+    for (size_t h = 0; h < hypotheses; ++h) {
+      const double t = (x * nx_h[h] + y * ny_h[h] + z * nz_h[h]) * inv_limit;  // d.dot(n) / limit
+      cost_h[h] += std::min(t * t, 1.0);
+    }
+#endif
   }
   double best_cost = std::numeric_limits<double>::infinity();
   Eigen::Vector3d best = fallback_normal;
-  for (const Eigen::Vector3d& n : normals) {
-    double cost = 0.0;
-    for (size_t i = 0; i < offsets.size() && cost < best_cost; ++i) {
-      const double t = offsets[i].dot(n) * inv_limits[i];
-      cost += std::min(t * t, 1.0);
-    }
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = n;
+  for (size_t h = 0; h < hypotheses; ++h) {
+    if (cost_h[h] < best_cost) {
+      best_cost = cost_h[h];
+      best = Eigen::Vector3d(nx_h[h], ny_h[h], nz_h[h]);
     }
   }
   PlaneBand(p, q, finite, p, best, band, mask);
@@ -347,12 +425,10 @@ void BestPlaneThroughP(const Eigen::Vector3d& p, const std::vector<Eigen::Vector
 // for its large residuals; a clean fit of one side pays only for the other side; and the
 // sigma^2 floor denies credit for fitting a subset better than the sensor can measure (the
 // points of one laser profile lie exactly in its sheet: a "plane" with zero residuals).
-double Cost(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
-            const std::vector<char>& finite, const QuadricFit& fit, double band, double sigma) {
-  thread_local std::vector<double> r;
-  Residuals(p, q, fit, &r);
+// r: the fit's Residuals.
+double Cost(const std::vector<double>& r, const std::vector<char>& finite, double band, double sigma) {
   double cost = 0.0;
-  for (size_t i = 0; i < q.size(); ++i) {
+  for (size_t i = 0; i < r.size(); ++i) {
     if (finite[i]) cost += std::min(std::max(r[i] * r[i], sigma * sigma), band * band);
   }
   return cost;
@@ -463,7 +539,7 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
   LocalSurfaceEstimate out;
   const std::vector<Eigen::Vector3d>& q = neighbours;
   if (!p.allFinite()) return out;
-  thread_local std::vector<char> finite, mask, seed_mask, grown, edge_mask;
+  thread_local std::vector<char> finite, mask, seed_mask, grown, edge_mask, chosen_mask;
   thread_local std::vector<int> order;
   thread_local std::vector<double> distance2;
   finite.resize(q.size());
@@ -488,19 +564,31 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
   // 1. Plain fit on every neighbour, then shrink: enough unless the result is suspect.
   QuadricFit fit;
   mask = finite;
-  if (!FitMasked(p, q, mask, sigma, &fit)) return out;  // kDegenerate, zero normal
-  Shrink(p, q, options, 0.0, &mask, &fit);
+  thread_local FitCache cache;
+  cache.Clear();
+  if (!cache.Fit(p, q, mask, sigma, &fit)) return out;  // kDegenerate, zero normal
+  thread_local std::vector<double> fit_r, alternative_r;  // residuals of fit, of an alternative
+  Shrink(p, q, options, 0.0, &cache, &mask, &fit, &fit_r);
   // Cost of the chosen fit, computed when first compared and kept with it.
   double fit_cost = -1.0;
   const auto chosen_cost = [&] {
-    if (fit_cost < 0.0) fit_cost = Cost(p, q, finite, fit, band, sigma);
+    if (fit_cost < 0.0) fit_cost = Cost(fit_r, finite, band, sigma);
     return fit_cost;
   };
-  const auto keep_if_cheaper = [&](const QuadricFit& alternative) {
-    const double cost = Cost(p, q, finite, alternative, band, sigma);
+  // The neighbours the chosen fit was made on. Every fit here is FitMasked's on its mask
+  // (Shrink keeps that so), so an alternative on the same mask is the same fit at the same
+  // cost, which is not less: it is not costed (on noisy faces, where the chi-square test
+  // finds most fits suspect, most alternatives end on the chosen fit's neighbours).
+  chosen_mask = mask;
+  // alternative_r: the alternative's residuals (Shrink's).
+  const auto keep_if_cheaper = [&](const QuadricFit& alternative, const std::vector<char>& alternative_mask) {
+    if (alternative_mask == chosen_mask) return;
+    const double cost = Cost(alternative_r, finite, band, sigma);
     if (cost < chosen_cost()) {
       fit = alternative;
       fit_cost = cost;
+      chosen_mask = alternative_mask;
+      fit_r.swap(alternative_r);
     }
   };
   // Seed and growth admit neighbours within kAdmitSigmas only: the first row of a face across
@@ -510,20 +598,20 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
   // growth step with the quadric, then shrink only; kept when it costs less.
   if (Suspect(fit, num_finite, sigma)) {
     QuadricFit seeded;
-    if (SeedMask(p, q, finite, order, admit * band, sigma, &seed_mask) &&
-        FitMasked(p, q, seed_mask, sigma, &seeded)) {
+    if (SeedMask(p, q, finite, order, admit * band, sigma, &cache, &seed_mask) &&
+        cache.Fit(p, q, seed_mask, sigma, &seeded)) {
       thread_local std::vector<double> r;
       Residuals(p, q, seeded, &r);
       const double grow_band = admit * MadBand(r, seed_mask, options);
       grown.resize(q.size());
       for (size_t i = 0; i < q.size(); ++i) grown[i] = finite[i] && std::abs(r[i]) <= grow_band;
       QuadricFit refit;
-      if (FitMasked(p, q, grown, sigma, &refit)) {
+      if (cache.Fit(p, q, grown, sigma, &refit)) {
         seed_mask.swap(grown);
         seeded = refit;
       }
-      Shrink(p, q, options, 0.0, &seed_mask, &seeded);
-      keep_if_cheaper(seeded);
+      Shrink(p, q, options, 0.0, &cache, &seed_mask, &seeded, &alternative_r);
+      keep_if_cheaper(seeded, seed_mask);
     }
   }
   // 3. Still suspect (the seed straddled an edge): the best plane through p, then shrink with
@@ -531,9 +619,9 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
   if (Suspect(fit, num_finite, sigma)) {
     BestPlaneThroughP(p, q, finite, order, fit.frame.col(2), admit * band, &edge_mask);
     QuadricFit edge_fit;
-    if (FitMasked(p, q, edge_mask, sigma, &edge_fit)) {
-      Shrink(p, q, options, band, &edge_mask, &edge_fit);
-      keep_if_cheaper(edge_fit);
+    if (cache.Fit(p, q, edge_mask, sigma, &edge_fit)) {
+      Shrink(p, q, options, band, &cache, &edge_mask, &edge_fit, &alternative_r);
+      keep_if_cheaper(edge_fit, edge_mask);
     }
   }
 
@@ -542,14 +630,12 @@ LocalSurfaceEstimate FitLocalSurface(const Eigen::Vector3d& p,
   // fit too well): one growth step from the chosen fit - every neighbour within the admit band
   // of it, refit, shrink with the sensor's band - kept when it costs less.
   if (Suspect(fit, num_finite, sigma)) {
-    thread_local std::vector<double> r;
-    Residuals(p, q, fit, &r);
     grown.resize(q.size());
-    for (size_t i = 0; i < q.size(); ++i) grown[i] = finite[i] && std::abs(r[i]) <= admit * band;
+    for (size_t i = 0; i < q.size(); ++i) grown[i] = finite[i] && std::abs(fit_r[i]) <= admit * band;
     QuadricFit regrown;
-    if (FitMasked(p, q, grown, sigma, &regrown)) {
-      Shrink(p, q, options, band, &grown, &regrown);
-      keep_if_cheaper(regrown);
+    if (cache.Fit(p, q, grown, sigma, &regrown)) {
+      Shrink(p, q, options, band, &cache, &grown, &regrown, &alternative_r);
+      keep_if_cheaper(regrown, grown);
     }
   }
 

@@ -1,6 +1,7 @@
 #include "segmentation/face_coverage.h"
 
 #include "cad/analytic_faces.h"
+#include "common/rng.h"
 #include "tests/testing/testing.h"
 
 namespace cadinspect {
@@ -55,6 +56,53 @@ TEST(FaceCoverage, SparsePointsCoverOnlyTheirCells) {
   const FaceCoverage sparse = ComputeFaceCoverage(box.mesh, 6, feet, ids, 0.5);
   EXPECT_LT(sparse.coverage[4], 0.15);
   EXPECT_GT(sparse.coverage[4], 0.0);
+}
+
+// Triangles far smaller than the cell are sampled at their centroid alone, so each counts as
+// covered exactly when a foot of its face lies within the cell of that centroid: the voxel
+// search (own column, the 8 others, the 3 cells of each) must agree with a brute-force scan
+// of all feet, including feet across voxel edges and corners from the sample.
+TEST(FaceCoverage, CentroidSamplesMatchABruteForceSearch) {
+  Rng rng(11);
+  const double cell = 1.0;
+  Mesh mesh;
+  for (int t = 0; t < 3000; ++t) {
+    const Eigen::Vector3d c(rng.Uniform(0, 20), rng.Uniform(0, 20), rng.Uniform(0, 20));
+    const int base = static_cast<int>(mesh.vertices.size());
+    mesh.vertices.push_back(c + Eigen::Vector3d(0.05, 0.0, 0.0));
+    mesh.vertices.push_back(c + Eigen::Vector3d(0.0, 0.05, 0.01));
+    mesh.vertices.push_back(c + Eigen::Vector3d(-0.03, -0.04, 0.02));
+    mesh.triangles.emplace_back(base, base + 1, base + 2);
+    mesh.triangle_face_id.push_back(1 + t % 2);
+  }
+  // ~1300 feet in 8000 mm^3: a ball of one cell holds one with probability ~1/2.
+  std::vector<Eigen::Vector3d> feet;
+  std::vector<int> ids;
+  for (int i = 0; i < 2600; ++i) {
+    feet.emplace_back(rng.Uniform(0, 20), rng.Uniform(0, 20), rng.Uniform(0, 20));
+    ids.push_back(1 + static_cast<int>(rng.UniformIndex(2)));
+  }
+  const FaceCoverage c = ComputeFaceCoverage(mesh, 2, feet, ids, cell);
+  double area[2] = {0, 0}, covered[2] = {0, 0};
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const int f = mesh.triangle_face_id[t];
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    const Eigen::Vector3d centroid =
+        (mesh.vertices[tri(0)] + mesh.vertices[tri(1)] + mesh.vertices[tri(2)]) / 3.0;
+    bool hit = false;
+    for (size_t i = 0; i < feet.size() && !hit; ++i) {
+      hit = ids[i] == f && (feet[i] - centroid).squaredNorm() <= cell * cell;
+    }
+    area[f - 1] += mesh.TriangleArea(t);
+    covered[f - 1] += hit ? mesh.TriangleArea(t) : 0.0;
+  }
+  for (int f = 0; f < 2; ++f) {
+    ASSERT_GT(covered[f], 0.2 * area[f]);  // the case is mixed, not all or nothing
+    ASSERT_LT(covered[f], 0.8 * area[f]);
+    // Same triangles counted: equal up to the rounding of the two area formulas (1e-16
+    // relative per triangle).
+    EXPECT_NEAR(c.coverage[f], covered[f] / area[f], 1e-12) << "face " << f + 1;
+  }
 }
 
 }  // namespace
