@@ -13,22 +13,19 @@
 #endif
 
 #include "cad/nurbs_surface.h"
+#include "segmentation/quadric_fit.h"
 
 namespace cadinspect {
 namespace {
 
-using Vector6d = Eigen::Matrix<double, 6, 1>;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using local_fit::Basis;
+using local_fit::FitCache;
+using local_fit::FitMasked;
+using local_fit::Matrix6d;
+using local_fit::QuadricFit;
+using local_fit::Residuals;
+using local_fit::Vector6d;
 
-// A neighbourhood whose second principal variance is below this many sensor variances (a
-// spread across its main axis of less than 4 sigma = 0.1 mm) is a line: one laser profile.
-// Its points lie exactly in the laser sheet (the noise runs along the rays, in the sheet),
-// so their "plane" would be the sheet, not the surface; and at grazing incidence the noise
-// spread within the sheet reaches sigma / cos(75 deg) = 3.9 sigma.
-constexpr double kCollinearVarianceFactor = 16.0;
-// Smallest/largest pivot of the scaled normal equations below this: the quadric terms are not
-// determined (e.g. two parallel scan lines), fall back to a plane.
-constexpr double kMinPivotRatio = 1e-3;
 // Plane bands keep neighbours within band + 0.5 kappa d^2 (d: distance to p): faces curved
 // down to a 10 mm radius keep all their neighbours in a plane's band; on tighter ones the
 // quadric's growth step wins the outer neighbours back.
@@ -45,212 +42,6 @@ constexpr double kMinPairSine = 0.34;
 // A fit keeping fewer than this fraction of the neighbours means a structured contamination
 // (an edge) rather than a few spikes: try the plane hypotheses.
 constexpr double kEdgeSuspectFraction = 0.8;
-
-// LDL^T of a symmetric 6 x 6 matrix with Eigen's diagonal pivoting (its left-looking
-// algorithm and pivot choice, written out for the fixed size: Eigen's LDLT goes through its
-// dynamic-size block kernels and was a fifth of the local fit's instructions).
-class Ldlt6 {
- public:
-  Ldlt6() = default;
-  explicit Ldlt6(const Matrix6d& a) : m_(a) {
-    for (int k = 0; k < 6; ++k) {
-      int p = k;  // largest remaining diagonal entry (not yet updated, as in Eigen)
-      for (int i = k + 1; i < 6; ++i) {
-        if (std::abs(m_(i, i)) > std::abs(m_(p, p))) p = i;
-      }
-      perm_[k] = p;
-      if (p != k) {  // swap rows and columns k and p of the lower triangle
-        for (int j = 0; j < k; ++j) std::swap(m_(k, j), m_(p, j));
-        for (int i = p + 1; i < 6; ++i) std::swap(m_(i, k), m_(i, p));
-        std::swap(m_(k, k), m_(p, p));
-        for (int i = k + 1; i < p; ++i) std::swap(m_(i, k), m_(p, i));
-      }
-      double t[6];
-      for (int j = 0; j < k; ++j) t[j] = m_(j, j) * m_(k, j);
-      for (int j = 0; j < k; ++j) m_(k, k) -= m_(k, j) * t[j];
-      for (int i = k + 1; i < 6; ++i) {
-        for (int j = 0; j < k; ++j) m_(i, k) -= m_(i, j) * t[j];
-      }
-      const double d = m_(k, k);
-      if (d != 0.0) {
-        for (int i = k + 1; i < 6; ++i) m_(i, k) /= d;
-      }
-    }
-  }
-  Vector6d AbsPivots() const { return m_.diagonal().cwiseAbs(); }
-  // Solves A x = b (columns of b), a zero pivot's component set to zero as Eigen does.
-  template <int N>
-  Eigen::Matrix<double, 6, N> Solve(const Eigen::Matrix<double, 6, N>& b) const {
-    Eigen::Matrix<double, 6, N> x = b;
-    for (int k = 0; k < 6; ++k) x.row(k).swap(x.row(perm_[k]));
-    for (int i = 0; i < 6; ++i) {
-      for (int j = 0; j < i; ++j) x.row(i) -= m_(i, j) * x.row(j);
-    }
-    for (int i = 0; i < 6; ++i) {
-      if (std::abs(m_(i, i)) > std::numeric_limits<double>::min()) {
-        x.row(i) /= m_(i, i);
-      } else {
-        x.row(i).setZero();
-      }
-    }
-    for (int i = 5; i >= 0; --i) {
-      for (int j = i + 1; j < 6; ++j) x.row(i) -= m_(j, i) * x.row(j);
-    }
-    for (int k = 5; k >= 0; --k) x.row(k).swap(x.row(perm_[k]));
-    return x;
-  }
-
- private:
-  Matrix6d m_ = Matrix6d::Zero();  // strict lower triangle: L; diagonal: D
-  int perm_[6] = {0, 1, 2, 3, 4, 5};
-};
-
-// One least-squares fit of w = eta(u, v) in the PCA frame of the masked points.
-struct QuadricFit {
-  bool plane_only = false;
-  Eigen::Matrix3d frame;  // columns e1, e2, n0
-  double rho = 1.0;       // scale of (u, v): coefficients are for (u / rho, v / rho)
-  Vector6d a = Vector6d::Zero();
-  // Factorisation of A^T A of the scaled problem (its inverse, the coefficient covariance in
-  // noise variances, is applied only for the final fit); set when used >= 6.
-  Ldlt6 normal;
-  int used = 0;
-  double rss = 0.0;
-};
-
-Vector6d Basis(double u, double v) {
-  Vector6d b;
-  b << 1.0, u, v, u * u, u * v, v * v;
-  return b;
-}
-
-// Fits on the points with mask[i]; false when they are coincident or collinear.
-bool FitMasked(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
-               const std::vector<char>& mask, double sigma, QuadricFit* fit) {
-  // One pass for the moments about p (offsets d = q - p of a few mm: the covariance
-  // M / m - c c^T loses ~1e-15 mm^2 to cancellation against a collinearity test at 1e-2 mm^2),
-  // one for the normal equations; the residual sum of squares follows from them.
-  int m = 0;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < q.size(); ++i) {
-    if (!mask[i]) continue;
-    const Eigen::Vector3d d = q[i] - p;
-    sum += d;
-    moment.noalias() += d * d.transpose();
-    ++m;
-  }
-  if (m < 3) return false;
-  const Eigen::Vector3d mean = sum / m;
-  const Eigen::Matrix3d cov = moment / m - mean * mean.transpose();
-  // (1 nm)^2: coincident points.
-  if (!(cov.trace() > 1e-12)) return false;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-  eigen.computeDirect(cov);
-  const Eigen::Vector3d lambda = eigen.eigenvalues();  // ascending
-  if (!(lambda(1) > kCollinearVarianceFactor * sigma * sigma + 1e-9 * lambda(2))) return false;
-  const Eigen::Vector3d e1 = eigen.eigenvectors().col(2).normalized();
-  const Eigen::Vector3d e2 = eigen.eigenvectors().col(1).normalized();
-  const Eigen::Vector3d n0 = e1.cross(e2).normalized();
-  fit->frame.col(0) = e1;
-  fit->frame.col(1) = e2;
-  fit->frame.col(2) = n0;
-
-  const double spread = e1.dot(moment * e1) + e2.dot(moment * e2);
-  fit->rho = std::sqrt(std::max(0.0, spread) / m);
-  if (!(fit->rho > 1e-9)) return false;
-  const double inv_rho = 1.0 / fit->rho;
-
-  Matrix6d normal = Matrix6d::Zero();
-  Vector6d rhs = Vector6d::Zero();
-  double ww = 0.0;
-  for (size_t i = 0; i < q.size(); ++i) {
-    if (!mask[i]) continue;
-    const Eigen::Vector3d d = q[i] - p;
-    const Vector6d b = Basis(d.dot(e1) * inv_rho, d.dot(e2) * inv_rho);
-    const double w = d.dot(n0);
-    // The lower triangle only (all that Ldlt6 and the 3 x 3 LDLT below read), column by
-    // column as fixed-size segments: inlined and vectorised (rankUpdate goes through Eigen's
-    // generic dynamic-size product kernel, the fit's hot spot).
-    normal.col(0).noalias() += b(0) * b;
-    normal.col(1).tail<5>().noalias() += b(1) * b.tail<5>();
-    normal.col(2).tail<4>().noalias() += b(2) * b.tail<4>();
-    normal.col(3).tail<3>().noalias() += b(3) * b.tail<3>();
-    normal.col(4).tail<2>().noalias() += b(4) * b.tail<2>();
-    normal(5, 5) += b(5) * b(5);
-    rhs += b * w;
-    ww += w * w;
-  }
-  normal.triangularView<Eigen::StrictlyUpper>() = normal.transpose();
-  fit->used = m;
-  fit->plane_only = true;
-  fit->a.setZero();
-  if (m >= 6) {
-    fit->normal = Ldlt6(normal);
-    const Vector6d pivots = fit->normal.AbsPivots();
-    if (pivots.allFinite() && pivots.minCoeff() > kMinPivotRatio * pivots.maxCoeff()) {
-      fit->a = fit->normal.Solve<1>(rhs);
-      fit->plane_only = false;
-    }
-  }
-  if (fit->plane_only) {
-    const Eigen::Matrix3d n3 = normal.topLeftCorner<3, 3>();
-    const Eigen::LDLT<Eigen::Matrix3d> ldlt(n3);
-    if (ldlt.info() != Eigen::Success) return false;
-    fit->a.head<3>() = ldlt.solve(rhs.head<3>());
-  }
-  // At the least-squares solution rss = w.w - a.(A^T w); w is the offset from the PCA plane
-  // (<~1 mm), so the cancellation error (~1e-15 mm^2) is far below the noise's m sigma^2.
-  fit->rss = std::max(0.0, ww - fit->a.dot(rhs));
-  if (!fit->a.allFinite() || !std::isfinite(fit->rss)) return false;
-  return true;
-}
-
-// FitMasked's results within one FitLocalSurface call (one p, one neighbourhood, one sigma),
-// by mask. The robust alternatives of a suspect fit often refit neighbours already fitted: a
-// quarter of the fits on the NIST CTC-02 scan, whose largest face carries 1.5 times the
-// configured sensor noise so that the chi-square test finds half its fits suspect. A cached
-// result is the very same computation's, so nothing downstream changes.
-class FitCache {
- public:
-  void Clear() { used_ = 0; }
-  bool Fit(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
-           const std::vector<char>& mask, double sigma, QuadricFit* fit) {
-    for (size_t i = 0; i < used_; ++i) {
-      if (entries_[i].mask == mask) {
-        *fit = entries_[i].fit;
-        return entries_[i].ok;
-      }
-    }
-    if (used_ == entries_.size()) entries_.emplace_back();
-    Entry& e = entries_[used_++];
-    e.mask = mask;
-    e.ok = FitMasked(p, q, mask, sigma, &e.fit);
-    *fit = e.fit;
-    return e.ok;
-  }
-
- private:
-  struct Entry {
-    std::vector<char> mask;
-    bool ok = false;
-    QuadricFit fit;
-  };
-  std::vector<Entry> entries_;  // [0, used_) valid; the rest keep their capacity
-  size_t used_ = 0;
-};
-
-// Residual of every neighbour (masked or not) from the fit, along the frame's n0.
-void Residuals(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
-               const QuadricFit& fit, std::vector<double>* r) {
-  r->resize(q.size());
-  const double inv_rho = 1.0 / fit.rho;
-  for (size_t i = 0; i < q.size(); ++i) {
-    const Eigen::Vector3d d = q[i] - p;
-    (*r)[i] = d.dot(fit.frame.col(2)) -
-              Basis(d.dot(fit.frame.col(0)) * inv_rho, d.dot(fit.frame.col(1)) * inv_rho).dot(fit.a);
-  }
-}
 
 // Inlier band: inlier_sigmas * max(sensor sigma, 1.4826 MAD of the masked residuals).
 double MadBand(const std::vector<double>& r, const std::vector<char>& mask,
