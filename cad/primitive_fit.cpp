@@ -80,18 +80,21 @@ void FinishQuality(const std::vector<double>& w, FitQuality* quality) {
 }
 
 // Levenberg–Marquardt with Marquardt's diagonal scaling on a state that is updated by a
-// model-specific retraction (the cylinder and cone live on a moving frame). The model gives
-// Residual(state, q) and ResidualAndRow(state, q, &row) with row = d residual / d delta at 0.
+// model-specific retraction (the cylinder and cone live on a moving frame). Model::At(state)
+// gives an evaluator with what is constant over the points (transposed frame, cos/sin of the
+// cone angle) worked out once: Residual(q), and ResidualAndRow(q, &row) with row = d residual
+// / d delta at 0.
 template <int N, class Model>
 double RunLevenbergMarquardt(const Model& model, const Normalised& n, const PrimitiveFitOptions& options,
                              typename Model::State* state, FitQuality* quality) {
   using Vec = Eigen::Matrix<double, N, 1>;
   using Mat = Eigen::Matrix<double, N, N>;
   auto cost_of = [&](const typename Model::State& s) {
+    const typename Model::At at(s);
     double c = 0.0;
     for (size_t i = 0; i < n.q.size(); ++i) {
       if (n.w[i] == 0.0) continue;
-      const double r = model.Residual(s, n.q[i]);
+      const double r = at.Residual(n.q[i]);
       c += n.w[i] * r * r;
     }
     return c;
@@ -110,9 +113,10 @@ double RunLevenbergMarquardt(const Model& model, const Normalised& n, const Prim
     Mat a = Mat::Zero();
     Vec g = Vec::Zero();
     Vec row;
+    const typename Model::At at(*state);
     for (size_t i = 0; i < n.q.size(); ++i) {
       if (n.w[i] == 0.0) continue;
-      const double r = model.ResidualAndRow(*state, n.q[i], &row);
+      const double r = at.ResidualAndRow(n.q[i], &row);
       a.noalias() += n.w[i] * row * row.transpose();
       g.noalias() += n.w[i] * r * row;
     }
@@ -166,14 +170,18 @@ struct SphereModel {
     Eigen::Vector3d c;
     double r;
   };
-  double Residual(const State& s, const Eigen::Vector3d& q) const { return (q - s.c).norm() - s.r; }
-  double ResidualAndRow(const State& s, const Eigen::Vector3d& q, Eigen::Matrix<double, 4, 1>* row) const {
-    const Eigen::Vector3d d = q - s.c;
-    const double len = d.norm();
-    const Eigen::Vector3d u = len > kTinyRadius ? Eigen::Vector3d(d / len) : Eigen::Vector3d::Zero();
-    *row << -u, -1.0;
-    return len - s.r;
-  }
+  struct At {
+    explicit At(const State& state) : s(state) {}
+    State s;
+    double Residual(const Eigen::Vector3d& q) const { return (q - s.c).norm() - s.r; }
+    double ResidualAndRow(const Eigen::Vector3d& q, Eigen::Matrix<double, 4, 1>* row) const {
+      const Eigen::Vector3d d = q - s.c;
+      const double len = d.norm();
+      const Eigen::Vector3d u = len > kTinyRadius ? Eigen::Vector3d(d / len) : Eigen::Vector3d::Zero();
+      *row << -u, -1.0;
+      return len - s.r;
+    }
+  };
   State Retract(const State& s, const Eigen::Matrix<double, 4, 1>& delta) const {
     return {s.c + delta.head<3>(), s.r + delta(3)};
   }
@@ -211,18 +219,26 @@ struct CylinderModel {
     AxisFrame frame;
     double r;
   };
-  double Residual(const State& s, const Eigen::Vector3d& q) const {
-    const Eigen::Vector3d l = s.frame.rot.transpose() * (q - s.frame.c);
-    return std::hypot(l.x(), l.y()) - s.r;
-  }
-  double ResidualAndRow(const State& s, const Eigen::Vector3d& q, Eigen::Matrix<double, 5, 1>* row) const {
-    const Eigen::Vector3d l = s.frame.rot.transpose() * (q - s.frame.c);
-    const double rho = std::hypot(l.x(), l.y());
-    const double ux = rho > kTinyRadius ? l.x() / rho : 0.0;
-    const double uy = rho > kTinyRadius ? l.y() / rho : 0.0;
-    *row << -ux, -uy, -ux * l.z(), -uy * l.z(), -1.0;
-    return rho - s.r;
-  }
+  // Normalised coordinates are of order one: sqrt(x^2 + y^2) needs no hypot (which costs
+  // several times more and guards against overflow that cannot happen here).
+  struct At {
+    explicit At(const State& s) : rt(s.frame.rot.transpose()), c(s.frame.c), r(s.r) {}
+    Eigen::Matrix3d rt;
+    Eigen::Vector3d c;
+    double r;
+    double Residual(const Eigen::Vector3d& q) const {
+      const Eigen::Vector3d l = rt * (q - c);
+      return std::sqrt(l.x() * l.x() + l.y() * l.y()) - r;
+    }
+    double ResidualAndRow(const Eigen::Vector3d& q, Eigen::Matrix<double, 5, 1>* row) const {
+      const Eigen::Vector3d l = rt * (q - c);
+      const double rho = std::sqrt(l.x() * l.x() + l.y() * l.y());
+      const double ux = rho > kTinyRadius ? l.x() / rho : 0.0;
+      const double uy = rho > kTinyRadius ? l.y() / rho : 0.0;
+      *row << -ux, -uy, -ux * l.z(), -uy * l.z(), -1.0;
+      return rho - r;
+    }
+  };
   State Retract(const State& s, const Eigen::Matrix<double, 5, 1>& d) const {
     State out = s;
     MoveFrame(&out.frame, d(0), d(1), d(2), d(3));
@@ -237,21 +253,27 @@ struct ConeModel {
     double r;
     double theta;
   };
-  double Residual(const State& s, const Eigen::Vector3d& q) const {
-    const Eigen::Vector3d l = s.frame.rot.transpose() * (q - s.frame.c);
-    const double rho = std::hypot(l.x(), l.y());
-    return (rho - s.r) * std::cos(s.theta) - l.z() * std::sin(s.theta);
-  }
-  double ResidualAndRow(const State& s, const Eigen::Vector3d& q, Eigen::Matrix<double, 6, 1>* row) const {
-    const Eigen::Vector3d l = s.frame.rot.transpose() * (q - s.frame.c);
-    const double rho = std::hypot(l.x(), l.y());
-    const double ux = rho > kTinyRadius ? l.x() / rho : 0.0;
-    const double uy = rho > kTinyRadius ? l.y() / rho : 0.0;
-    const double ct = std::cos(s.theta), st = std::sin(s.theta);
-    *row << -ux * ct, -uy * ct, -ux * l.z() * ct - l.x() * st, -uy * l.z() * ct - l.y() * st, -ct,
-        -(rho - s.r) * st - l.z() * ct;
-    return (rho - s.r) * ct - l.z() * st;
-  }
+  struct At {
+    explicit At(const State& s)
+        : rt(s.frame.rot.transpose()), c(s.frame.c), r(s.r), ct(std::cos(s.theta)), st(std::sin(s.theta)) {}
+    Eigen::Matrix3d rt;
+    Eigen::Vector3d c;
+    double r, ct, st;
+    double Residual(const Eigen::Vector3d& q) const {
+      const Eigen::Vector3d l = rt * (q - c);
+      const double rho = std::sqrt(l.x() * l.x() + l.y() * l.y());
+      return (rho - r) * ct - l.z() * st;
+    }
+    double ResidualAndRow(const Eigen::Vector3d& q, Eigen::Matrix<double, 6, 1>* row) const {
+      const Eigen::Vector3d l = rt * (q - c);
+      const double rho = std::sqrt(l.x() * l.x() + l.y() * l.y());
+      const double ux = rho > kTinyRadius ? l.x() / rho : 0.0;
+      const double uy = rho > kTinyRadius ? l.y() / rho : 0.0;
+      *row << -ux * ct, -uy * ct, -ux * l.z() * ct - l.x() * st, -uy * l.z() * ct - l.y() * st, -ct,
+          -(rho - r) * st - l.z() * ct;
+      return (rho - r) * ct - l.z() * st;
+    }
+  };
   State Retract(const State& s, const Eigen::Matrix<double, 6, 1>& d) const {
     State out = s;
     out.r += d(4);

@@ -5,12 +5,47 @@
 
 namespace cadinspect {
 
+namespace {
+
+// Type 7: position h = (n - 1) q between the order statistics lo = floor(h) and lo + 1.
+double Position(size_t n, double q) { return (static_cast<double>(n) - 1.0) * std::clamp(q, 0.0, 1.0); }
+
+// Places the order statistics ranks [first, last) (sorted, all within [begin, end)) of
+// values[begin, end): the middle one by nth_element, then each side within its own part.
+void Select(std::vector<double>* values, size_t begin, size_t end, const size_t* first, const size_t* last) {
+  while (first != last) {
+    const size_t* mid = first + (last - first) / 2;
+    auto v = values->begin();
+    std::nth_element(v + static_cast<std::ptrdiff_t>(begin), v + static_cast<std::ptrdiff_t>(*mid),
+                     v + static_cast<std::ptrdiff_t>(end));
+    Select(values, begin, *mid, first, mid);
+    begin = *mid + 1;
+    first = mid + 1;
+  }
+}
+
+}  // namespace
+
 double SortedPercentile(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return DeviationStatistics::kNaN;
-  const double h = (static_cast<double>(sorted.size()) - 1.0) * std::clamp(q, 0.0, 1.0);
+  const double h = Position(sorted.size(), q);
   const size_t lo = static_cast<size_t>(std::floor(h));
   const size_t hi = std::min(lo + 1, sorted.size() - 1);
   return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+void SelectForPercentiles(std::vector<double>* values, const std::vector<double>& qs) {
+  const size_t n = values->size();
+  if (n == 0) return;
+  std::vector<size_t> ranks;
+  for (double q : qs) {
+    const size_t lo = static_cast<size_t>(std::floor(Position(n, q)));
+    ranks.push_back(lo);
+    ranks.push_back(std::min(lo + 1, n - 1));
+  }
+  std::sort(ranks.begin(), ranks.end());
+  ranks.erase(std::unique(ranks.begin(), ranks.end()), ranks.end());
+  Select(values, 0, n, ranks.data(), ranks.data() + ranks.size());
 }
 
 DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviation_mm,
@@ -58,7 +93,7 @@ DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviat
   s.variance_mm2 = kept.size() > 1 ? m2 / (n - 1.0) : 0.0;
   s.sigma_mm = std::sqrt(s.variance_mm2);
   s.rms_mm = std::sqrt(sum_sq / n);
-  std::sort(kept.begin(), kept.end());
+  SelectForPercentiles(&kept, {0.0, 0.001, 0.01, 0.05, 0.5, 0.95, 0.99, 0.999, 1.0});
   s.min_mm = kept.front();
   s.max_mm = kept.back();
   s.median_mm = SortedPercentile(kept, 0.5);

@@ -65,7 +65,13 @@ DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviat
                                                double upper_mm, double outlier_distance_mm,
                                                double area_mm2, double coverage);
 
-// Percentile q in [0, 1] of sorted values (type 7); NaN when empty.
+// Percentile q in [0, 1] of sorted values (type 7); NaN when empty. `sorted` only needs the
+// two order statistics q reads in place (SelectForPercentiles).
 double SortedPercentile(const std::vector<double>& sorted, double q);
+
+// Reorders values so that every order statistic the percentiles qs read (type 7: ranks
+// floor(h) and floor(h) + 1) sits where a full sort would put it, with the same value: nested
+// selections, O(n log k) instead of the sort's O(n log n).
+void SelectForPercentiles(std::vector<double>* values, const std::vector<double>& qs);
 
 }  // namespace cadinspect

@@ -1,5 +1,6 @@
 #include "inspect/face_statistics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/testing/testing.h"
@@ -18,6 +19,21 @@ TEST(SortedPercentile, Type7Interpolation) {
   EXPECT_NEAR(SortedPercentile(v, 0.999), 99.9, 1e-12);
   EXPECT_DOUBLE_EQ(SortedPercentile({3.0, 1.0 + 3.0}, 0.5), 3.5);
   EXPECT_TRUE(std::isnan(SortedPercentile({}, 0.5)));
+}
+
+TEST(SelectForPercentiles, GivesTheSortedOrderStatistics) {
+  // Selection must give every percentile bit for bit what a full sort gives, at sizes where
+  // h = (n - 1) q falls on and between ranks, with ties.
+  Rng& rng = TestRng();
+  const std::vector<double> qs = {0.0, 0.001, 0.01, 0.05, 0.5, 0.95, 0.99, 0.999, 1.0};
+  for (size_t n : {size_t{1}, size_t{2}, size_t{3}, size_t{10}, size_t{1001}, size_t{54321}}) {
+    std::vector<double> values(n);
+    for (double& v : values) v = std::round(rng.Normal(0.0, 1.0) * 50.0) / 10.0;  // many ties
+    std::vector<double> sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    SelectForPercentiles(&values, qs);
+    for (double q : qs) EXPECT_EQ(SortedPercentile(values, q), SortedPercentile(sorted, q)) << "n " << n << " q " << q;
+  }
 }
 
 TEST(ComputeDeviationStatistics, PaperFigure7CountsAndMoments) {
