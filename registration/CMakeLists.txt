@@ -3,6 +3,7 @@ cadinspect_add_library(NAME registration
     coarse_alignment.cpp
     horn_fit.cpp
     icp.cpp
+    inlier_refinement.cpp
     lmeds_icp.cpp
     point_to_plane.cpp
     pose_covariance.cpp

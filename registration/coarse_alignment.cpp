@@ -98,19 +98,30 @@ std::vector<Eigen::Matrix3d> LocalRotations(const Eigen::Vector3d& scan_m, const
   return out;
 }
 
-// Trimmed point-to-point ICP from start: two rounds, each ignoring pairs beyond 2.5 s of its
-// starting median, so that clutter cannot drag a candidate.
-RigidTransform RefineCandidate(const CoarseAlignmentOptions& options, const SurfaceModel& surface,
-                               const std::vector<Eigen::Vector3d>& sample, RigidTransform pose) {
+// Part of a round of the candidates' trimmed point-to-point ICP: pairs beyond 2.5 s of the
+// round's starting median med_mm2 (r^2 over sample) are ignored, so that clutter cannot drag
+// it. A round split into calls of k1 and k2 iterations does the fits of one of k1 + k2 - 1.
+RigidTransform RefineRound(const SurfaceModel& surface, const std::vector<Eigen::Vector3d>& sample,
+                           const RigidTransform& pose, double med_mm2, int iterations) {
+  if (!std::isfinite(med_mm2)) return pose;
   IcpOptions icp;
-  icp.max_iterations = std::max(1, options.max_icp_iterations / 2);
-  for (int round = 0; round < 2; ++round) {
-    const double med = QuantileSquaredDistance(surface, sample, pose, 0.5);
-    if (!std::isfinite(med)) break;
-    icp.max_correspondence_distance_mm = std::max(2.5 * RobustScale(med, sample.size()), 1e-6);
-    pose = RunIcp(icp, IcpMetric::kPointToPoint, surface, sample, pose).cad_from_scan;
+  icp.max_iterations = std::max(1, iterations);
+  icp.max_correspondence_distance_mm = std::max(2.5 * RobustScale(med_mm2, sample.size()), 1e-6);
+  return RunIcp(icp, IcpMetric::kPointToPoint, surface, sample, pose).cad_from_scan;
+}
+
+// Of the starts ids, those whose median med (r^2) ranks within the best fraction (at least
+// min_keep of them) or is within 100x (10x in distance) of the best one's.
+std::vector<size_t> KeepBest(std::vector<size_t> ids, const std::vector<double>& med, double fraction,
+                             size_t min_keep) {
+  std::stable_sort(ids.begin(), ids.end(), [&](size_t a, size_t b) { return med[a] < med[b]; });
+  const size_t top = std::min(ids.size(), std::max(min_keep, static_cast<size_t>(std::ceil(fraction * ids.size()))));
+  std::vector<size_t> kept;
+  for (size_t k = 0; k < ids.size(); ++k) {
+    if (k < top || med[ids[k]] <= 100.0 * med[ids.front()]) kept.push_back(ids[k]);
   }
-  return pose;
+  std::sort(kept.begin(), kept.end());
+  return kept;
 }
 
 size_t CountWithin(const SurfaceModel& surface, const std::vector<Eigen::Vector3d>& points,
@@ -159,11 +170,50 @@ CoarseAlignmentResult RunCoarseAlignment(const CoarseAlignmentOptions& options,
     const Eigen::Matrix3d g = cad_a * locals[k] * cad_a.transpose();
     starts.push_back(RigidTransform(g, cad_c - g * cad_c) * initial_cad_from_scan);
   }
-  result.candidates.resize(starts.size());
-  tbb::parallel_for(size_t{0}, starts.size(), [&](size_t i) {
+  // Two rounds per start, by successive halving: after the first quarter of the first round
+  // the starts below the best half (at least 16) go no further, after the first round those
+  // below the best quarter of all starts (at least 8), unless their sample median is within
+  // 10x (in distance) of the best one's. Far-off starts are the costliest (long closest-point
+  // searches, every iteration used) and rarely win. A start that is to win, or to rival the
+  // winner (a symmetric equivalent, a turn misfitting only a boss), converges fastest: its
+  // median then is within a small factor of the best's, or at least among the best ones.
+  const size_t n = starts.size();
+  const int round_iterations = std::max(1, options.max_icp_iterations / 2);
+  const int first = std::max(1, round_iterations / 4);
+  std::vector<RigidTransform> poses = starts;
+  std::vector<double> start_med(n), med(n);
+  auto run = [&](const std::vector<size_t>& ids, auto&& body) {
+    tbb::parallel_for(size_t{0}, ids.size(), [&](size_t k) {
+      if (progress && progress->IsCancelled()) return;
+      body(ids[k]);
+    });
+    return !(progress && progress->IsCancelled());
+  };
+  std::vector<size_t> all(n);
+  for (size_t i = 0; i < n; ++i) all[i] = i;
+  bool going = run(all, [&](size_t i) {
+    start_med[i] = QuantileSquaredDistance(surface, sample, starts[i], 0.5);
+    poses[i] = RefineRound(surface, sample, starts[i], start_med[i], first);
+    med[i] = QuantileSquaredDistance(surface, sample, poses[i], 0.5);
+  });
+  const std::vector<size_t> half = going ? KeepBest(all, med, 0.5, 16) : std::vector<size_t>();
+  going = going && run(half, [&](size_t i) {
+    poses[i] = RefineRound(surface, sample, poses[i], start_med[i], round_iterations - first + 1);
+    med[i] = QuantileSquaredDistance(surface, sample, poses[i], 0.5);
+  });
+  if (!going) {
+    result.cancelled = true;
+    return result;
+  }
+  const std::vector<size_t> kept = KeepBest(half, med, 0.25 * n / std::max<size_t>(1, half.size()), 8);
+  result.num_starts = static_cast<int>(n);
+  result.num_stopped_early = static_cast<int>(n - kept.size());
+  result.candidates.resize(kept.size());
+  tbb::parallel_for(size_t{0}, kept.size(), [&](size_t k) {
     if (progress && progress->IsCancelled()) return;
-    const RigidTransform pose = RefineCandidate(options, surface, sample, starts[i]);
-    result.candidates[i] = {pose, QuantileSquaredDistance(surface, score, pose, 0.5)};
+    const size_t i = kept[k];
+    const RigidTransform pose = RefineRound(surface, sample, poses[i], med[i], round_iterations);
+    result.candidates[k] = {pose, QuantileSquaredDistance(surface, score, pose, 0.5)};
   });
   if (progress && progress->IsCancelled()) {
     result.cancelled = true;
@@ -217,7 +267,8 @@ CoarseAlignmentResult RunCoarseAlignment(const CoarseAlignmentOptions& options,
     result.ambiguity = m.str();
     break;
   }
-  CI_LOG(kDebug) << "coarse alignment: " << result.candidates.size() << " candidates, best median "
+  CI_LOG(kDebug) << "coarse alignment: " << result.num_starts << " starts, " << result.num_stopped_early
+                 << " stopped after the first round, best median "
                  << std::sqrt(best) << " mm";
   return result;
 }

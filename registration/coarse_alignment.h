@@ -3,7 +3,8 @@
 // automatic. Principal axes of the scan matched to those of the CAD under the 24 proper
 // (det +1) axis permutations and sign flips (plus rotations about the distinct axis when two
 // principal moments are nearly equal), each refined by trimmed ICP and scored by the LMedS
-// median. Parts with symmetries yield several equally good, equivalent candidates.
+// median; starts left far behind the best after the first ICP round stop there. Parts with
+// symmetries yield several equally good, equivalent candidates.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -42,7 +43,9 @@ struct CoarseCandidate {
 };
 
 struct CoarseAlignmentResult {
-  std::vector<CoarseCandidate> candidates;  // refined, best first
+  std::vector<CoarseCandidate> candidates;  // refined, best first (the starts not stopped early)
+  int num_starts = 0;         // starting poses tried
+  int num_stopped_early = 0;  // of which stopped within or after the first ICP round (far off)
   bool ambiguous = false;  // a non-equivalent pose scores nearly as well as the best
   std::string ambiguity;   // which, for the message
   bool cancelled = false;

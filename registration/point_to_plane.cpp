@@ -32,7 +32,7 @@ RigidTransform MotionAbout(const Eigen::Vector3d& centre, const Vector6d& x) {
   return RigidTransform(rot.rotation(), centre - rot.rotation() * centre + x.tail<3>());
 }
 
-bool SolvePointToPlane(const PointToPlaneSystem& system, RigidTransform* delta) {
+bool SolvePointToPlaneParameters(const PointToPlaneSystem& system, Vector6d* x) {
   if (system.count < 6) return false;
   const Matrix6d a = system.jtj.selfadjointView<Eigen::Upper>();
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(a);
@@ -47,7 +47,14 @@ bool SolvePointToPlane(const PointToPlaneSystem& system, RigidTransform* delta) 
   for (int k = 0; k < 6; ++k) {
     if (ev(k) > 1e-14 * ev(5)) y(k) = rhs(k) / ev(k);
   }
-  *delta = MotionAbout(system.centre, v * y);
+  *x = v * y;
+  return true;
+}
+
+bool SolvePointToPlane(const PointToPlaneSystem& system, RigidTransform* delta) {
+  Vector6d x;
+  if (!SolvePointToPlaneParameters(system, &x)) return false;
+  *delta = MotionAbout(system.centre, x);
   return true;
 }
 

@@ -34,6 +34,8 @@ struct PointToPlaneSystem {
 // (new target_from_source = D * old). Directions whose eigenvalue is below 1e-14 of the largest
 // (a plane sliding on itself) are not moved. False when fewer than 6 pairs carry weight.
 bool SolvePointToPlane(const PointToPlaneSystem& system, RigidTransform* delta);
+// The same, returning x = (omega rad, tau mm) itself (D = MotionAbout(system.centre, x)).
+bool SolvePointToPlaneParameters(const PointToPlaneSystem& system, Vector6d* x);
 
 // D from x = (omega, tau) about centre (see PointToPlaneSystem).
 RigidTransform MotionAbout(const Eigen::Vector3d& centre, const Vector6d& x);

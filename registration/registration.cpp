@@ -2,7 +2,9 @@
 // is not enough, least-squares refinement on the inliers, covariance and flags.
 #include "registration/registration.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +17,7 @@
 #include "common/logging.h"
 #include "registration/coarse_alignment.h"
 #include "registration/icp.h"
+#include "registration/inlier_refinement.h"
 #include "registration/lmeds_icp.h"
 #include "registration/point_to_plane.h"
 #include "registration/pose_covariance.h"
@@ -50,13 +53,6 @@ std::vector<double> Distances(const SurfaceModel& surface, const std::vector<Eig
   return d;
 }
 
-double MedianSquared(std::vector<double> d) {
-  if (d.empty()) return std::numeric_limits<double>::infinity();
-  const size_t k = d.size() / 2;
-  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
-  return d[k] * d[k];
-}
-
 // One registration from a starting pose: LMedS stage, then least-squares rounds on the inliers.
 struct Attempt {
   RigidTransform pose;
@@ -68,6 +64,10 @@ struct Attempt {
   bool cancelled = false;
   double lmeds_seconds = 0.0;
   double refine_seconds = 0.0;
+  // The refinement's last pass on the final surface, at pose (empty unless it converged there):
+  // refine_hits[k] of the refinement set's point k, searched to refine_radius_mm.
+  std::vector<SurfacePoint> refine_hits;
+  double refine_radius_mm = 0.0;
 };
 
 double SecondsSince(std::chrono::steady_clock::time_point t) {
@@ -97,13 +97,14 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
   if (a.cancelled || !std::isfinite(lmeds.score_mm2)) return a;
   // Paper §4.1: s from the LMedS median over the whole (scoring) set.
   double s = RobustScale(lmeds.score_mm2, score.size());
-  // Paper §4 step 3: least-squares (Horn, point-to-point) ICP on the inliers, on a subset.
+  // Paper §4 step 3: least-squares (Horn, point-to-point) ICP on the inliers, on a subset:
+  // up to 5000 random inliers, taken from the scoring set (itself a random subset).
   {
     const double threshold = std::max(o.inlier_factor * s, 1e-9);
-    const std::vector<double> d = Distances(coarse, refine, a.pose, threshold);
+    const std::vector<double> d = Distances(coarse, score, a.pose, threshold);
     std::vector<Eigen::Vector3d> p2p;
-    for (size_t i = 0; i < refine.size(); ++i) {
-      if (d[i] <= threshold) p2p.push_back(refine[i]);
+    for (size_t i = 0; i < score.size(); ++i) {
+      if (d[i] <= threshold) p2p.push_back(score[i]);
     }
     if (p2p.size() >= 7) {
       if (p2p.size() > 5000) p2p = Gather(p2p, SampleIndices(p2p.size(), 5000, rng));
@@ -113,85 +114,69 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
       a.pose = RunIcp(icp, IcpMetric::kPointToPoint, coarse, p2p, a.pose).cad_from_scan;
     }
   }
-  // Then rounds of (select inliers, one point-to-plane step on them), each from one closest-
-  // point pass over the refinement set: the pass at the new pose gives both the robust scale
-  // of the previous inliers (Rousseeuw's formula: it shrinks to the noise level as the inliers
-  // stop containing outliers) and the next inlier set. An inlier set chosen at a pose that is
-  // still off favours points agreeing with that pose, so one round only goes part of the way
-  // (about a factor 3-4 per round). Rounds stop once one moves no point of the part by more
-  // than a fraction of s: 0.1 s on the tessellation when the exact surface follows (its chord
-  // error, ~0.005 mm, biases the pose at that level anyway), 1e-3 s on the final surface.
-  const double rho = SampleScale(refine);
-  Eigen::Vector3d centre_in_scan = Eigen::Vector3d::Zero();
-  for (const auto& p : refine) centre_in_scan += p;
-  centre_in_scan /= static_cast<double>(std::max<size_t>(1, refine.size()));
-  std::vector<uint8_t> inlier;  // of refine, at the previous pass
-  std::vector<SurfacePoint> hits;
-  for (int phase = 0; phase < 2; ++phase) {
-    const SurfaceModel& surface = phase == 0 ? coarse : fine;
-    if (phase == 1 && &fine == &coarse) break;
-    const bool final_phase = phase == 1 || &fine == &coarse;
-    const double settle = final_phase ? 1e-3 : 0.1;
-    double last_move_mm = std::numeric_limits<double>::infinity();
-    a.converged = false;
-    for (int round = 0; round <= o.refinement_rounds; ++round) {
-      if (progress && progress->IsCancelled()) {
-        a.cancelled = true;
-        return a;
-      }
-      // Searched to twice the inlier threshold: s may grow a little from one pass to the next.
-      const double threshold = std::max(o.inlier_factor * s, 1e-9);
-      const std::vector<double> d = Distances(surface, refine, a.pose, 2.0 * threshold, &hits);
-      if (!inlier.empty()) {
-        std::vector<double> previous;
-        for (size_t i = 0; i < refine.size(); ++i) {
-          if (inlier[i]) previous.push_back(d[i]);
-        }
-        s = RobustScale(MedianSquared(previous), previous.size());
-      }
-      if (round > 0 && last_move_mm < settle * s) {
-        a.converged = true;
-        break;
-      }
-      if (round == o.refinement_rounds) break;  // rounds did not settle
-      const double t = std::max(o.inlier_factor * s, 1e-9);
-      inlier.assign(refine.size(), 0);
-      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-      size_t count = 0;
-      // Pairs on a face boundary stay out of the fit (Turk and Levoy's boundary rejection):
-      // clutter touching the part (a fixture plane flush with a face) projects there.
-      for (size_t i = 0; i < refine.size(); ++i) {
-        if (!(d[i] <= t)) continue;
-        inlier[i] = 1;
-        if (hits[i].on_boundary) continue;
-        centre += a.pose * refine[i];
-        ++count;
-      }
-      if (count < 7) break;
-      PointToPlaneSystem system(centre / static_cast<double>(count));
-      for (size_t i = 0; i < refine.size(); ++i) {
-        if (inlier[i] && !hits[i].on_boundary) system.Add(a.pose * refine[i], hits[i].point, hits[i].normal);
-      }
-      RigidTransform delta;
-      if (!SolvePointToPlane(system, &delta)) break;
-      a.pose = delta * a.pose;
-      ++a.iterations;
-      // Largest motion of the part: the shift of its centroid plus the turn over its size.
-      const Eigen::Vector3d c = a.pose * centre_in_scan;
-      last_move_mm = (delta * c - c).norm() + delta.RotationAngleDeg() * M_PI / 180.0 * rho;
-      if (progress) {
-        progress->Update("registration", 0.5 + 0.2 * phase + 0.2 * (round + 1) / o.refinement_rounds);
-      }
-    }
+  // Then rounds of (select inliers, one point-to-plane step on them) on the tessellation and
+  // the exact surface (registration/inlier_refinement.h).
+  InlierRefinementOptions ro;
+  ro.inlier_factor = o.inlier_factor;
+  ro.max_passes = o.refinement_rounds;
+  ro.max_rounds_per_pass = o.refinement_rounds;
+  InlierRefinementResult refined = RefineOnInliers(ro, coarse, fine, refine, a.pose, s, progress);
+  a.cancelled = refined.cancelled;
+  if (a.cancelled) return a;
+  a.pose = refined.cad_from_scan;
+  a.converged = refined.converged;
+  a.iterations = refined.iterations;
+  s = refined.scale_mm;
+  if (refined.converged) {
+    a.refine_hits.swap(refined.hits);
+    a.refine_radius_mm = refined.search_radius_mm;
   }
   a.scale_mm = s;
   a.refine_seconds = SecondsSince(refine_start);
   return a;
 }
 
+// The closest exact-surface point of every point within radius_mm at a.pose, as pointers into
+// a.refine_hits (the refinement's last pass, at this pose, when it searched at least as far:
+// the same projections) and into *rest (a new pass over the other points). Null: none found.
+std::vector<const SurfacePoint*> HitsOfAll(const SurfaceModel& fine, const std::vector<Eigen::Vector3d>& points,
+                                           const std::vector<size_t>& refine_index, const Attempt& a,
+                                           double radius_mm, std::vector<SurfacePoint>* rest) {
+  std::vector<const SurfacePoint*> out(points.size(), nullptr);
+  const bool reuse = !a.refine_hits.empty() && a.refine_hits.size() == refine_index.size() &&
+                     radius_mm <= a.refine_radius_mm;
+  std::vector<uint8_t> known(points.size(), 0);
+  if (reuse) {
+    for (size_t k = 0; k < refine_index.size(); ++k) {
+      known[refine_index[k]] = 1;
+      const SurfacePoint& h = a.refine_hits[k];
+      if (h.found && h.distance_mm <= radius_mm) out[refine_index[k]] = &h;
+    }
+  }
+  std::vector<size_t> todo;
+  todo.reserve(points.size() - (reuse ? refine_index.size() : 0));
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!known[i]) todo.push_back(i);
+  }
+  std::vector<Eigen::Vector3d> moved(todo.size());
+  tbb::parallel_for(size_t{0}, todo.size(), [&](size_t k) { moved[k] = a.pose * points[todo[k]]; });
+  fine.Closest(moved, radius_mm, rest);
+  for (size_t k = 0; k < todo.size(); ++k) {
+    if ((*rest)[k].found && (*rest)[k].distance_mm <= radius_mm) out[todo[k]] = &(*rest)[k];
+  }
+  return out;
+}
+
+// Sums over the inliers for the final figures.
+struct InlierSums {
+  size_t count = 0;
+  double sum2 = 0.0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+};
+
 // Final figures over every finite point: inlier mask, residuals, covariance, flags.
 void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::vector<Eigen::Vector3d>& points,
-            const std::vector<size_t>& finite_index, size_t refine_count, const Attempt& a,
+            const std::vector<size_t>& finite_index, const std::vector<size_t>& refine_index, const Attempt& a,
             RegistrationSummary* s) {
   const auto finish_start = std::chrono::steady_clock::now();
   s->cad_from_scan = a.pose;
@@ -201,42 +186,76 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
   s->robust_scale_mm = a.scale_mm;
   s->termination = a.converged ? RegistrationTermination::kConverged : RegistrationTermination::kIterationLimit;
   const double threshold = o.inlier_factor * a.scale_mm;
-  std::vector<SurfacePoint> hits;
-  const std::vector<double> d = Distances(fine, points, a.pose, threshold, &hits);
+  std::vector<SurfacePoint> rest;
+  const std::vector<const SurfacePoint*> hits = HitsOfAll(fine, points, refine_index, a, threshold, &rest);
   s->inlier_mask.assign(s->num_points, 0);
-  std::vector<double> inlier_d;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  double sum2 = 0.0;
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (!(d[i] <= threshold)) continue;
-    s->inlier_mask[finite_index[i]] = 1;
-    inlier_d.push_back(d[i]);
-    sum2 += d[i] * d[i];
-    centre += a.pose * points[i];
-  }
-  s->num_inliers = inlier_d.size();
+  // Distances of the inliers, +inf for the others (which sort after every inlier).
+  std::vector<double> d(points.size());
+  // Fixed blocks and a fixed reduction order: the figures do not depend on the thread count.
+  const tbb::blocked_range<size_t> all(0, points.size(), 16384);
+  const InlierSums sums = tbb::parallel_deterministic_reduce(
+      all, InlierSums(),
+      [&](const tbb::blocked_range<size_t>& range, InlierSums acc) {
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          d[i] = hits[i] ? hits[i]->distance_mm : std::numeric_limits<double>::infinity();
+          if (!hits[i]) continue;
+          s->inlier_mask[finite_index[i]] = 1;
+          ++acc.count;
+          acc.sum2 += d[i] * d[i];
+          acc.centre += a.pose * points[i];
+        }
+        return acc;
+      },
+      [](InlierSums x, const InlierSums& y) {
+        x.count += y.count;
+        x.sum2 += y.sum2;
+        x.centre += y.centre;
+        return x;
+      });
+  s->num_inliers = sums.count;
   s->inlier_fraction = points.empty() ? 0.0 : static_cast<double>(s->num_inliers) / points.size();
-  if (!inlier_d.empty()) {
-    centre /= static_cast<double>(inlier_d.size());
-    s->rms_residual_mm = std::sqrt(sum2 / inlier_d.size());
-    s->median_residual_mm = std::sqrt(MedianSquared(inlier_d));
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  if (sums.count > 0) {
+    centre = sums.centre / static_cast<double>(sums.count);
+    s->rms_residual_mm = std::sqrt(sums.sum2 / sums.count);
+    const auto mid = d.begin() + static_cast<std::ptrdiff_t>(sums.count / 2);
+    std::nth_element(d.begin(), mid, d.end());
+    s->median_residual_mm = *mid;
   }
   s->outlier_free_sample_probability = OutlierFreeSampleProbability(s->inlier_fraction, o.sample_size);
   s->outlier_free_trial_probability = OutlierFreeTrialProbability(s->inlier_fraction, o.sample_size, s->lmeds_trials);
   // Covariance of the estimate from the pairs the final fit used (the refinement subset).
-  PointToPlaneSystem system(centre);
-  double rho2 = 0.0;
-  size_t used = 0;
-  const double stride = points.size() > refine_count ? static_cast<double>(points.size()) / refine_count : 1.0;
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (!(d[i] <= threshold) || hits[i].on_boundary) continue;
-    const Eigen::Vector3d p = a.pose * points[i];
-    system.Add(p, hits[i].point, hits[i].normal, 1.0 / stride);
-    rho2 += (p - centre).squaredNorm();
-    ++used;
-  }
-  // Weights 1/stride make J^T J that of the refine_count points the fit used while taking the
-  // residual variance from all inliers.
+  // Weights 1/stride make J^T J that of the refinement set's points while taking the residual
+  // variance from all inliers.
+  const double stride = points.size() > refine_index.size()
+                            ? static_cast<double>(points.size()) / refine_index.size() : 1.0;
+  struct CovarianceSums {
+    PointToPlaneSystem system;
+    double rho2 = 0.0;
+    size_t used = 0;
+  };
+  CovarianceSums init{PointToPlaneSystem(centre)};
+  CovarianceSums cs = tbb::parallel_deterministic_reduce(
+      all, init,
+      [&](const tbb::blocked_range<size_t>& range, CovarianceSums acc) {
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          if (!hits[i] || hits[i]->on_boundary) continue;
+          const Eigen::Vector3d p = a.pose * points[i];
+          acc.system.Add(p, hits[i]->point, hits[i]->normal, 1.0 / stride);
+          acc.rho2 += (p - centre).squaredNorm();
+          ++acc.used;
+        }
+        return acc;
+      },
+      [](CovarianceSums x, const CovarianceSums& y) {
+        x.system.Merge(y.system);
+        x.rho2 += y.rho2;
+        x.used += y.used;
+        return x;
+      });
+  PointToPlaneSystem& system = cs.system;
+  const double rho2 = cs.rho2;
+  const size_t used = cs.used;
   system.sum_wr2 *= stride;
   const PoseCovariance cov = ComputePoseCovariance(system, used ? std::sqrt(rho2 / used) : 0.0,
                                                    o.min_relative_eigenvalue);
@@ -336,12 +355,17 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
                                                            " mm: check --units");
     }
     Rng rng(options.seed);
-    auto subset = [&](int k) {
-      if (k == 0 || static_cast<size_t>(k) >= points.size()) return points;
-      return Gather(points, SampleIndices(points.size(), static_cast<size_t>(k), &rng));
+    auto subset_index = [&](int k) {
+      if (k == 0 || static_cast<size_t>(k) >= points.size()) {
+        std::vector<size_t> all(points.size());
+        for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+        return all;
+      }
+      return SampleIndices(points.size(), static_cast<size_t>(k), &rng);
     };
-    const std::vector<Eigen::Vector3d> score = subset(options.score_subset_size);
-    const std::vector<Eigen::Vector3d> refine = subset(options.max_refinement_points);
+    const std::vector<Eigen::Vector3d> score = Gather(points, subset_index(options.score_subset_size));
+    const std::vector<size_t> refine_index = subset_index(options.max_refinement_points);
+    const std::vector<Eigen::Vector3d> refine = Gather(points, refine_index);
     CI_LOG(kInfo) << "registration: " << points.size() << " points, scoring on " << score.size()
                   << ", refining on " << refine.size();
 
@@ -353,7 +377,7 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
         out->message = "no pose brings the scan near the CAD";
         return true;
       }
-      Finish(options, fine, points, finite_index, refine.size(), a, out);
+      Finish(options, fine, points, finite_index, refine_index, a, out);
       return true;
     };
 
@@ -381,7 +405,7 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
         RegistrationSummary global = summary;
         if (!same) cancelled = !attempt(best, &global);
         global.coarse_alignment_run = true;
-        global.coarse_candidates = static_cast<int>(c.candidates.size());
+        global.coarse_candidates = c.num_starts;
         if (!cancelled && (same || !summary.has_pose() || Better(global, summary))) {
           summary = std::move(global);
           if (summary.has_pose() && c.ambiguous) {

@@ -49,9 +49,11 @@ struct RegistrationOptions {
   double score_quantile = 0.5;
   // Inliers: distance <= inlier_factor * s, s = 1.4826 (1 + 5 / (n - 6)) sqrt(median r^2).
   double inlier_factor = 2.5;
-  // Most rounds of (inlier selection, one point-to-plane step on the inliers) after the LMedS
-  // stage, on the tessellation and again on the exact surface; each pass recomputes s from the
-  // inliers' residuals, and rounds stop once one moves the part by less than a fraction of s.
+  // After the LMedS stage, rounds of (inlier selection, one point-to-plane step on the
+  // inliers) on the tessellation and again on the exact surface (inlier_refinement.h): at most
+  // this many closest-point passes per surface, and this many rounds on the linearised
+  // distances after each pass; every round recomputes s from the inliers' residuals, and a
+  // surface is done once the rounds after a pass move the part by less than a fraction of s.
   int refinement_rounds = 20;
   // Points of the inlier set used by the point-to-point and point-to-plane iterations
   // (0: all). The covariance, inlier mask and residuals always use every point.
@@ -126,7 +128,7 @@ struct RegistrationSummary {
 
   // Stages.
   bool coarse_alignment_run = false;
-  int coarse_candidates = 0;     // candidates scored by the coarse stage
+  int coarse_candidates = 0;     // starting poses tried by the coarse stage (far-off ones stop early)
   int lmeds_trials = 0;          // subsample ICP runs done
   double lmeds_median_mm = 0.0;  // sqrt(quantile of r^2) of the best LMedS candidate (paper's MS)
   int iterations = 0;            // ICP iterations of the final refinement (all rounds)

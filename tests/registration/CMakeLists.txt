@@ -17,6 +17,8 @@ cadinspect_add_test(registration lmeds_icp_test SOURCES lmeds_icp_test.cpp
   DEPS cadinspect::registration registration_analytic_part)
 cadinspect_add_test(registration coarse_alignment_test SOURCES coarse_alignment_test.cpp
   DEPS cadinspect::registration registration_analytic_part)
+cadinspect_add_test(registration inlier_refinement_test SOURCES inlier_refinement_test.cpp
+  DEPS cadinspect::registration registration_analytic_part)
 cadinspect_add_test(registration registration_json_test SOURCES registration_json_test.cpp
   DEPS cadinspect::registration)
 cadinspect_add_test(registration registration_cad_test SOURCES registration_cad_test.cpp cad_part.cpp

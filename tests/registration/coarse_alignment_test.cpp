@@ -78,5 +78,27 @@ TEST(CoarseAlignment, FindsTheBracketFromAnyRotation) {
   }
 }
 
+// Far-off starts stop after the first ICP round; the rest are refined and returned, and the
+// best is still the bracket's pose (same bounds as above).
+TEST(CoarseAlignment, StopsFarOffStartsEarly) {
+  const testing::AnalyticSurface part = testing::MakeBracket();
+  Rng& rng = testing::TestRng();
+  testing::ScanSpec spec;
+  spec.surface_points = 10000;
+  spec.outlier_fraction = 0.2;
+  spec.scan_from_cad = testing::RandomPose(100.0, &rng);
+  const Scan scan = MakeScan(part, spec, &rng);
+  const CoarseAlignmentResult r = RunCoarseAlignment(CoarseAlignmentOptions(), part, scan.points, RigidTransform(), 12);
+  EXPECT_GE(r.num_starts, 25);  // the initial pose + the 24 axis permutations at least
+  EXPECT_GT(r.num_stopped_early, 0);
+  EXPECT_GE(r.num_starts - r.num_stopped_early, 8);  // the best quarter, at least 8, go on
+  EXPECT_EQ(r.candidates.size(), static_cast<size_t>(r.num_starts - r.num_stopped_early));
+  ASSERT_FALSE(r.candidates.empty());
+  const PoseError e = ComparePoses(r.candidates.front().cad_from_scan, spec.scan_from_cad.Inverse(),
+                                   spec.scan_from_cad * Eigen::Vector3d::Zero());
+  EXPECT_LT(e.rotation_deg, 0.5);
+  EXPECT_LT(e.translation_mm, 0.5);
+}
+
 }  // namespace
 }  // namespace cadinspect
