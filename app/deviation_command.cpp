@@ -5,12 +5,11 @@
 // per point of the scan file in file order (index: the point's 0-based position in the
 // file). A point with no face within --max-distance, or with NaN/Inf coordinates (which the
 // reader drops from an unorganised cloud: ScanReadInfo::dropped_indices puts their rows
-// back), gets face_id 0 and empty fields. Distances and feet are printed to 1e-9 mm, (u, v)
-// to 12 significant digits.
+// back), gets face_id 0 and empty fields. Distances, feet and (u, v) are rounded to 9
+// decimals (1e-9 mm; kDecimals below says why that is enough for (u, v)), trailing zeros
+// dropped ("121.5", "0").
 
 #include <CLI/CLI.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <charconv>
@@ -25,37 +24,33 @@
 #include "cad/model_cache.h"
 #include "cad/projection.h"
 #include "common/atomic_file.h"
-#include "common/file_parse.h"
+#include "common/number_format.h"
 
 namespace cadinspect {
 namespace {
 
 constexpr const char* kName = "deviation";
-
-void Append(std::string* out, double value, std::chars_format format, int precision) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, format, precision);
-  out->append(buffer, result.ptr);
-}
+// Decimals of the distance, the foot and (u, v): 1e-9 mm, far below any scanner's noise.
+// Rounding (u, v) to 1e-9 moves the point s(u, v) by at most 5e-10 times the surface's speed
+// |ds/du| (a radius for an angle, about the face's size for a normalised B-spline
+// parameter): under 1e-6 mm on a part up to a metre across.
+constexpr int kDecimals = 9;
 
 void AppendRow(std::string* out, size_t index, const SurfaceProjection& r) {
-  char buffer[32];
-  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), index).ptr);
-  out->push_back(',');
-  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), r.face_id).ptr);
+  char row[2 * 24 + 6 * (1 + kMaxFixedChars) + 1];  // built here, appended once
+  char* p = std::to_chars(row, row + 24, index).ptr;
+  *p++ = ',';
+  p = std::to_chars(p, p + 24, r.face_id).ptr;
   if (!r.found()) {
-    out->append(",,,,,,\n");
+    out->append(row, p).append(",,,,,,\n");
     return;
   }
-  for (double mm : {r.signed_distance_mm, r.foot.x(), r.foot.y(), r.foot.z()}) {
-    out->push_back(',');
-    AppendFixed(out, mm, 9);
+  for (double value : {r.signed_distance_mm, r.foot.x(), r.foot.y(), r.foot.z(), r.uv.x(), r.uv.y()}) {
+    *p++ = ',';
+    p = WriteFixedTrimmed(p, value, kDecimals);
   }
-  for (double t : {r.uv.x(), r.uv.y()}) {
-    out->push_back(',');
-    Append(out, t, std::chars_format::general, 12);
-  }
-  out->push_back('\n');
+  *p++ = '\n';
+  out->append(row, p);
 }
 
 }  // namespace
@@ -112,26 +107,24 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
   file.stream() << "index,face_id,signed_distance_mm,foot_x,foot_y,foot_z,u,v\n";
 
   // Row r is the file's point r: the scan's point r - (dropped rows before r), or a dropped
-  // one, so the points of a range of rows are consecutive in the scan. The rows go in rounds:
-  // a round's points are projected (ProjectBatch: in Morton order), its rows formatted in
-  // parallel blocks and written before the next round. Memory stays small and in cache (all
-  // results at once were 90 MB of fresh pages per million points).
+  // one, so the points of a range of rows are consecutive in the scan. The rows go in rounds
+  // (WriteRowsInParallel): a round's points are projected (ProjectBatch: in Morton order),
+  // its rows formatted in parallel blocks and written while the next round is projected.
+  // Memory stays small and in cache (all results at once were 90 MB of fresh pages per
+  // million points).
   const size_t rows = scan.size() + dropped.size();
   auto dropped_before = [&](size_t row) {
     return static_cast<size_t>(std::lower_bound(dropped.begin(), dropped.end(), row) - dropped.begin());
   };
-  constexpr size_t kBlock = 8192, kBlocksPerRound = 8, kRound = kBlock * kBlocksPerRound;
-  std::vector<std::string> blocks(kBlocksPerRound);
   std::vector<Eigen::Vector3d> points;
   std::vector<SurfaceProjection> results;
-  size_t on_face = 0, inexact = 0;
+  size_t on_face = 0, inexact = 0, first_point = 0;
   double max_abs = 0.0, project_seconds = 0.0;
-  for (size_t round = 0; round < rows; round += kRound) {
+  auto project = [&](size_t first, size_t last) {
     const auto start = std::chrono::steady_clock::now();
-    const size_t end = std::min(rows, round + kRound);
-    const size_t first_point = round - dropped_before(round);
+    first_point = first - dropped_before(first);
     points.assign(scan.points.begin() + static_cast<std::ptrdiff_t>(first_point),
-                  scan.points.begin() + static_cast<std::ptrdiff_t>(end - dropped_before(end)));
+                  scan.points.begin() + static_cast<std::ptrdiff_t>(last - dropped_before(last)));
     projector->ProjectBatch(points, limit_mm, &results);
     project_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (const SurfaceProjection& r : results) {
@@ -140,23 +133,20 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
       inexact += !r.exact;
       max_abs = std::max(max_abs, std::abs(r.signed_distance_mm));
     }
-    const size_t count = (end - round + kBlock - 1) / kBlock;
-    tbb::parallel_for(size_t{0}, count, [&](size_t b) {
-      std::string& text = blocks[b];
-      text.clear();
-      const size_t first = round + b * kBlock, last = std::min(end, first + kBlock);
-      size_t skipped = dropped_before(first);
-      for (size_t r = first; r < last; ++r) {
-        if (skipped < dropped.size() && dropped[skipped] == r) {
-          AppendRow(&text, r, SurfaceProjection());
-          ++skipped;
-        } else {
-          AppendRow(&text, r, results[r - skipped - first_point]);
-        }
+  };
+  auto format = [&](size_t first, size_t last, std::string* text) {
+    size_t skipped = dropped_before(first);
+    for (size_t r = first; r < last; ++r) {
+      if (skipped < dropped.size() && dropped[skipped] == r) {
+        AppendRow(text, r, SurfaceProjection());
+        ++skipped;
+      } else {
+        AppendRow(text, r, results[r - skipped - first_point]);
       }
-    });
-    for (size_t b = 0; b < count; ++b) file.stream().write(blocks[b].data(), static_cast<std::streamsize>(blocks[b].size()));
-  }
+    }
+  };
+  status = WriteRowsInParallel(file.stream(), rows, ParallelRowsOptions(), project, format);
+  if (!status.ok()) return FailCommand(kName, status);
   status = file.Commit();
   if (!status.ok()) return FailCommand(kName, status);
   const auto t4 = std::chrono::steady_clock::now();

@@ -33,6 +33,10 @@ target_link_libraries(bench_simulator PRIVATE cadinspect::acquisition benchmark:
 add_executable(bench_report bench_report.cpp ${PROJECT_SOURCE_DIR}/tests/reports/synthetic_result.cpp)
 target_link_libraries(bench_report PRIVATE cadinspect::reports benchmark::benchmark)
 
+# CSV writing: number formatters vs std::to_chars, points.csv of 1 M points (issues 3, 7).
+add_executable(bench_result_files bench_result_files.cpp ${PROJECT_SOURCE_DIR}/tests/reports/synthetic_result.cpp)
+target_link_libraries(bench_result_files PRIVATE cadinspect::reports benchmark::benchmark)
+
 # Segmentation of 1 M points on a 99-face analytic model, target <= 3 s on 2 cores, and
 # nanoflann vs FLANN k-d tree rates (issue 6). FLANN (libflann-dev) only here, when found.
 add_executable(bench_segmentation bench_segmentation.cpp)

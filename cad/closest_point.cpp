@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "common/file_parse.h"
 #include "common/logging.h"
 
 namespace cadinspect {
@@ -69,6 +70,7 @@ namespace {
 // A triangle's vertices, packed for the point-query callback (one cache-friendly read
 // instead of three indirect vertex loads).
 struct PackedTriangle {
+  PackedTriangle() {}  // user-provided: vector::resize leaves it for Build's parallel fill
   Eigen::Vector3d a, b, c;
   int face_id;
 };
@@ -77,6 +79,7 @@ struct PackedTriangle {
 // triangle lies within height_mm of the plane through centre with unit normal, and within
 // radius of centre along the plane. One cache line, read before the vertices.
 struct alignas(64) TriangleBound {
+  TriangleBound() {}  // as PackedTriangle's
   Eigen::Vector3d centre;
   Eigen::Vector3d normal;  // zero for a (near-)degenerate triangle: the bound is a sphere
   double radius;           // mm, grown by the rounding margin
@@ -259,8 +262,13 @@ std::unique_ptr<MeshIndex> MeshIndex::Build(const Mesh& mesh, Status* status) {
   impl->centre = mesh.BoundingBox().center();
   for (const Eigen::Vector3d& v : mesh.vertices)
     impl->radius_mm = std::max(impl->radius_mm, (v - impl->centre).norm());
+  // Not zeroed (the constructors do nothing): the parallel fill below is the first touch of
+  // these 144 bytes per triangle, on huge pages (4 KiB page faults in a serial memset were
+  // a tenth of the build).
   impl->packed.resize(mesh.triangles.size());
   impl->bounds.resize(mesh.triangles.size());
+  AdviseHugePages(impl->packed.data(), impl->packed.size() * sizeof(PackedTriangle));
+  AdviseHugePages(impl->bounds.data(), impl->bounds.size() * sizeof(TriangleBound));
   // Rounding margin of the distance bounds: 1e-12 of the coordinates' magnitude (the part's
   // size plus its offset from the origin), some 4000 ulps, far above the few ulps the bounds'
   // arithmetic can be off by.

@@ -23,8 +23,8 @@ double Wrap(double x, double lo, double hi) {
 
 // Outward unit normal at a foot point; where su x sv vanishes (pole, apex) the normal of a
 // point moved 1e-6 of the domain towards its centre stands in for the limit normal.
-Eigen::Vector3d OutwardNormal(const PreparedFace& pf, const SurfaceDerivatives& d, const Eigen::Vector2d& uv) {
-  SurfaceDifferential diff = ComputeDifferential(d);
+// diff: ComputeDifferential of the derivatives at uv.
+Eigen::Vector3d OutwardNormal(const PreparedFace& pf, SurfaceDifferential diff, const Eigen::Vector2d& uv) {
   if (!diff.regular) {
     const Eigen::Vector2d nudged = uv + 1e-6 * (pf.domain().center() - uv);
     diff = ComputeDifferential(pf.face().surface->Derivatives(nudged.x(), nudged.y(), 1));
@@ -124,7 +124,7 @@ void ProjectOntoBoundary(const PreparedFace& pf, const Eigen::Vector3d& p, const
     }
   }
   d = s.Derivatives(x.x(), x.y(), 1);
-  SetFoot(pf, p, x, d.p, OutwardNormal(pf, d, x), out);
+  SetFoot(pf, p, x, d.p, OutwardNormal(pf, ComputeDifferential(d), x), out);
   out->on_boundary = true;
   out->converged = converged;
   out->exact = converged;
@@ -326,12 +326,15 @@ SurfaceProjection ProjectOntoFace(const PreparedFace& pf, const Eigen::Vector3d&
   SurfaceProjection out;
   if (!pf.face().surface || !p.allFinite()) return out;
   NewtonResult newton = RunNewton(pf, p, uv_seed, options);
-  const bool regular = ComputeDifferential(newton.d).regular;
-  if (!newton.converged || !regular) {
-    const Eigen::Vector2d seed = regular ? GridSeed(pf, p) : PoleSeed(pf, p, newton);
+  SurfaceDifferential diff = ComputeDifferential(newton.d);  // of the result's derivatives
+  if (!newton.converged || !diff.regular) {
+    const Eigen::Vector2d seed = diff.regular ? GridSeed(pf, p) : PoleSeed(pf, p, newton);
     NewtonResult restart = RunNewton(pf, p, seed, options);
     restart.iterations += newton.iterations;
-    if (restart.converged && (!newton.converged || restart.distance < newton.distance)) newton = restart;
+    if (restart.converged && (!newton.converged || restart.distance < newton.distance)) {
+      newton = restart;
+      diff = ComputeDifferential(newton.d);
+    }
   }
   const Eigen::Vector2d& uv = newton.uv;
   const SurfaceDerivatives& d = newton.d;
@@ -344,7 +347,7 @@ SurfaceProjection ProjectOntoFace(const PreparedFace& pf, const Eigen::Vector3d&
     ProjectOntoBoundary(pf, p, uv, scale, options, &out);
     return out;
   }
-  SetFoot(pf, p, uv, newton.foot, OutwardNormal(pf, d, uv), &out);
+  SetFoot(pf, p, uv, newton.foot, OutwardNormal(pf, diff, uv), &out);
   out.converged = newton.converged;
   out.exact = newton.converged;
   out.on_boundary = newton.bounded;

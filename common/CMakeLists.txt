@@ -3,6 +3,7 @@ cadinspect_add_library(NAME common
     atomic_file.cpp
     file_parse.cpp
     logging.cpp
+    number_format.cpp
     ply_format.cpp
     progress.cpp
     rigid_transform.cpp

@@ -124,6 +124,12 @@ Status ReadFileBytes(const std::string& path, std::string* bytes) {
   size_t size = 0;
   const int fd = OpenRegularFile(path, &size, &status);
   if (fd < 0) return status;
+  if (bytes->capacity() < size) {  // a fresh buffer on huge pages (resize's zeroing faults it in)
+    std::string fresh;
+    fresh.reserve(size);
+    AdviseHugePages(fresh.data(), size);
+    bytes->swap(fresh);
+  }
   bytes->resize(size);
   const ssize_t got = ReadFully(fd, bytes->data(), size);
   const int read_errno = errno;
@@ -330,36 +336,6 @@ bool ParseUint64Token(std::string_view token, uint64_t* value) {
 bool ParseInt64Token(std::string_view token, int64_t* value) {
   const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), *value);
   return !token.empty() && ec == std::errc() && ptr == token.data() + token.size();
-}
-
-void AppendDouble(std::string* out, double v) {
-  char buffer[32];
-  if (std::isnan(v)) {
-    out->append("nan");
-    return;
-  }
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof(buffer), v);
-  out->append(buffer, ptr);
-}
-
-void AppendFixed(std::string* out, double v, int decimals) {
-  static constexpr double kScale[10] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
-  decimals = std::clamp(decimals, 0, 9);
-  char buffer[64];
-  if (!(std::abs(v) < 1e9)) {
-    out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), v, std::chars_format::fixed, decimals).ptr);
-    return;
-  }
-  const long long scaled = std::llrint(v * kScale[decimals]);  // ties to even, as to_chars
-  if (std::signbit(v)) out->push_back('-');
-  unsigned long long magnitude = static_cast<unsigned long long>(scaled < 0 ? -scaled : scaled);
-  const auto unit = static_cast<unsigned long long>(kScale[decimals]);
-  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), magnitude / unit).ptr);
-  if (decimals == 0) return;
-  magnitude %= unit;
-  buffer[0] = '.';
-  for (int k = decimals; k >= 1; --k, magnitude /= 10) buffer[k] = static_cast<char>('0' + magnitude % 10);
-  out->append(buffer, static_cast<size_t>(decimals) + 1);
 }
 
 size_t ScalarSize(ScalarType type) {

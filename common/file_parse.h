@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/number_format.h"  // AppendDouble, AppendFixed: the writers' side
 #include "common/status.h"
 
 namespace cadinspect {
@@ -101,16 +102,6 @@ bool ParseDouble(std::string_view text, size_t* pos, double* value);
 bool ParseDoubleToken(std::string_view token, double* value);
 bool ParseUint64Token(std::string_view token, uint64_t* value);
 bool ParseInt64Token(std::string_view token, int64_t* value);
-// Appends the shortest decimal text that reads back to exactly v ("nan", "inf", "-inf" for
-// non-finite values).
-void AppendDouble(std::string* out, double v);
-// Appends v with `decimals` (0..9) digits after the point, through integer arithmetic (~5x
-// faster than std::to_chars(fixed), the bulk of writing a million-row CSV). Same text as
-// to_chars except that the last digit can differ by one where v * 10^decimals lies within
-// ~1e-4 of a half unit (it is rounded to double first); |v| >= 1e9 and non-finite values
-// ("nan", "inf", "-inf") go through to_chars.
-void AppendFixed(std::string* out, double v, int decimals);
-
 // a * b without overflow; false when it overflows.
 inline bool CheckedMul(uint64_t a, uint64_t b, uint64_t* out) { return !__builtin_mul_overflow(a, b, out); }
 

@@ -1,7 +1,5 @@
 #include "reports/result_files.h"
 
-#include <tbb/parallel_for.h>
-
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +7,7 @@
 
 #include "common/atomic_file.h"
 #include "common/file_parse.h"
+#include "common/number_format.h"
 #include "registration/registration_json.h"
 
 namespace cadinspect {
@@ -37,7 +36,14 @@ void AppendMm(std::string* out, double v) {
   if (!std::isfinite(v) || v == 0.0) return AppendNumber(out, v, std::chars_format::fixed, 6);
   AppendFixed(out, v, 6);
 }
-void AppendG(std::string* out, double v) { AppendNumber(out, v, std::chars_format::general, 9); }
+void AppendG(std::string* out, double v) {
+  if (!std::isfinite(v) || v == 0.0) return AppendNumber(out, v, std::chars_format::general, 9);
+  AppendGeneral(out, v, 9);  // to_chars' text, faster
+}
+void AppendInt(std::string* out, int64_t v) {
+  char buf[24];
+  out->append(buf, std::to_chars(buf, buf + sizeof(buf), v).ptr);
+}
 
 // Serialises any nlohmann json with floats as %.12g (null when not finite) and fixed key order.
 template <class J>
@@ -250,10 +256,13 @@ const char* kPointsHeader =
     "normal_angle_deg,point_k_per_mm2,point_h_per_mm,surface_k_per_mm2,surface_h_per_mm,registration_inlier\n";
 
 void AppendPointRow(size_t i, const PointRecord& r, std::string* out) {
-  out->append(std::to_string(i)).push_back(',');
+  AppendInt(out, static_cast<int64_t>(i));
+  out->push_back(',');
   for (int k = 0; k < 3; ++k) AppendMm(out, r.p_in_cad(k)), out->push_back(',');
-  out->append(std::to_string(r.face_id)).push_back(',');
-  out->append(std::to_string(r.nearest_face_id)).push_back(',');
+  AppendInt(out, r.face_id);
+  out->push_back(',');
+  AppendInt(out, r.nearest_face_id);
+  out->push_back(',');
   out->append(ToString(r.reason)).push_back(',');
   out->append(ToString(r.status)).push_back(',');
   AppendMm(out, r.deviation_mm);
@@ -425,18 +434,14 @@ Status WriteResultFiles(const std::string& dir, const InspectionResult& result, 
     AtomicFile file(dir + "/" + kPointsCsvName, true);
     if (!file.is_open()) return Status::InvalidInput(dir + "/" + kPointsCsvName + ": cannot create file");
     file.stream() << kPointsHeader;
-    // Rows are formatted in parallel blocks and written in order: same bytes, half the time.
-    constexpr size_t kBlock = 32768;
-    const size_t n = result.points.size();
-    std::vector<std::string> blocks(8);
-    for (size_t start = 0; start < n; start += kBlock * blocks.size()) {
-      tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t b) {
-        blocks[b].clear();
-        const size_t lo = start + b * kBlock, hi = std::min(n, lo + kBlock);
-        for (size_t i = lo; i < hi; ++i) AppendPointRow(i, result.points[i], &blocks[b]);
-      });
-      for (const std::string& b : blocks) file.stream().write(b.data(), static_cast<std::streamsize>(b.size()));
-    }
+    // Rows formatted in parallel blocks, written in order while the next blocks are
+    // formatted: the same bytes as PointsCsvText.
+    const std::vector<PointRecord>& points = result.points;
+    st = WriteRowsInParallel(file.stream(), points.size(), ParallelRowsOptions(), nullptr,
+                             [&](size_t first, size_t last, std::string* text) {
+                               for (size_t i = first; i < last; ++i) AppendPointRow(i, points[i], text);
+                             });
+    if (!st.ok()) return st;
     if (!(st = file.Commit()).ok()) return st;
   }
   // result.json last: its presence marks a complete result directory.

@@ -82,47 +82,6 @@ TEST(ParseDouble, ShortestTextRoundTripsExactly) {
   EXPECT_EQ(text, "nan");
 }
 
-std::string Fixed(double v, int decimals) {
-  std::string text;
-  AppendFixed(&text, v, decimals);
-  return text;
-}
-
-std::string ToCharsFixed(double v, int decimals) {
-  char buffer[64];
-  return std::string(buffer, std::to_chars(buffer, buffer + sizeof(buffer), v, std::chars_format::fixed, decimals).ptr);
-}
-
-TEST(AppendFixed, MatchesToCharsWithinOneUnitOfTheLastDigit) {
-  Rng& rng = testing::TestRng();
-  int same = 0, total = 0;
-  for (int decimals : {0, 3, 6, 9}) {
-    for (int i = 0; i < 20000; ++i) {
-      // Coordinates and deviations of a part: up to 2 m, down to micrometres, both signs.
-      const double magnitude = std::pow(10.0, rng.Uniform(-6.0, 3.3));
-      const double v = (rng.Uniform() < 0.5 ? -1.0 : 1.0) * magnitude;
-      const std::string ours = Fixed(v, decimals), reference = ToCharsFixed(v, decimals);
-      double a = 0.0, b = 0.0;
-      ASSERT_TRUE(ParseDoubleToken(ours, &a)) << ours;
-      ASSERT_TRUE(ParseDoubleToken(reference, &b)) << reference;
-      // v * 10^d is rounded to double before the integer rounding: at most one unit apart.
-      ASSERT_LE(std::abs(a - b), std::pow(10.0, -decimals) * (1.0 + 1e-9)) << ours << " vs " << reference;
-      same += ours == reference;
-      ++total;
-    }
-  }
-  // A differing last digit needs v * 10^d within ~1e-4 of a half unit: rare.
-  EXPECT_GE(same, total - total / 1000);
-  EXPECT_EQ(Fixed(0.5, 0), ToCharsFixed(0.5, 0));
-  EXPECT_EQ(Fixed(-2.25, 6), "-2.250000");
-  EXPECT_EQ(Fixed(123.456789, 6), "123.456789");
-  EXPECT_EQ(Fixed(-1e-12, 6), "-0.000000");  // to_chars keeps the sign of a tiny negative
-  EXPECT_EQ(Fixed(0.0, 3), "0.000");
-  EXPECT_EQ(Fixed(1e12, 2), ToCharsFixed(1e12, 2));
-  EXPECT_EQ(Fixed(std::numeric_limits<double>::infinity(), 6), "inf");
-  EXPECT_EQ(Fixed(std::nan(""), 6), "nan");
-}
-
 TEST(Lines, CrLfLfAndLoneCrEndLines) {
   const std::string_view text = "a b\r\nc\nd\re";
   size_t pos = 0;
