@@ -6,6 +6,7 @@ cadinspect_add_library(NAME segmentation
     labelling.cpp
     labelling_types.cpp
     local_surface.cpp
+    plane_costs.cpp
     quadric_fit.cpp
   PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition
   PRIVATE_DEPS nanoflann::nanoflann TBB::tbb)

@@ -68,12 +68,15 @@ struct KnnIndex::Impl {
   std::unique_ptr<Tree> tree;
 };
 
-KnnIndex::KnnIndex(const std::vector<Eigen::Vector3d>& points) : impl_(std::make_unique<Impl>()) {
+KnnIndex::KnnIndex(const std::vector<Eigen::Vector3d>& points) : KnnIndex(points, SpatialOrder(points)) {}
+
+KnnIndex::KnnIndex(const std::vector<Eigen::Vector3d>& points, const std::vector<uint32_t>& spatial_order)
+    : impl_(std::make_unique<Impl>()) {
   impl_->cloud.points.reserve(points.size());
   impl_->original.reserve(points.size());
   // Stored in Morton order (non-finite points come last and are left out): neighbours in space
   // are neighbours in memory, so a query touches few cache lines whatever the input's order.
-  for (uint32_t i : SpatialOrder(points)) {
+  for (uint32_t i : spatial_order) {
     if (!points[i].allFinite()) break;
     impl_->cloud.points.push_back(points[i].cast<float>());
     impl_->original.push_back(i);

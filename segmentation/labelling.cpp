@@ -2,6 +2,7 @@
 
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <chrono>
@@ -356,25 +357,32 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
     return summary;
   }
 
-  const Clock::time_point tree_start = Clock::now();
-  std::unique_ptr<KnnIndex> knn;
-  if (in.rows == 0) knn = std::make_unique<KnnIndex>(in.points);
-  const double tree_seconds = Seconds(tree_start);
-
-  const Labeller labeller(options, projector, in, knn.get());
-  std::vector<PointLabel>& labels = labelling->labels;
-  if (labels.capacity() < in.points.size()) {
-    // ~200 bytes per point: on huge pages, 4 KiB page faults would cost a tenth of the run.
-    std::vector<PointLabel> fresh;
-    fresh.reserve(in.points.size());
-    AdviseHugePages(fresh.data(), in.points.size() * sizeof(PointLabel));
-    labels.swap(fresh);
-  }
-  labels.resize(in.points.size());
-  tbb::combinable<Scratch> scratch;
   const size_t n = in.points.size();
   // Points in Morton order: consecutive points share k-d tree leaves, BVH nodes and faces.
   const std::vector<uint32_t> order = SpatialOrder(in.points);
+  // The k-d tree's build is serial, and so is the first touch of the labels (~200 MB of fresh
+  // pages, a tenth of a second or more): the two run side by side.
+  std::unique_ptr<KnnIndex> knn;
+  double tree_seconds = 0.0;
+  std::vector<PointLabel>& labels = labelling->labels;
+  tbb::parallel_invoke(
+      [&] {
+        const Clock::time_point tree_start = Clock::now();
+        if (in.rows == 0) knn = std::make_unique<KnnIndex>(in.points, order);
+        tree_seconds = Seconds(tree_start);
+      },
+      [&] {
+        if (labels.capacity() < n) {
+          // ~200 bytes per point: on huge pages, 4 KiB page faults would cost a tenth of the run.
+          std::vector<PointLabel> fresh;
+          fresh.reserve(n);
+          AdviseHugePages(fresh.data(), n * sizeof(PointLabel));
+          labels.swap(fresh);
+        }
+        labels.resize(n);
+      });
+  const Labeller labeller(options, projector, in, knn.get());
+  tbb::combinable<Scratch> scratch;
   const size_t chunk = std::max<size_t>(8192, n / 50);
   const Clock::time_point loop_start = Clock::now();
   for (size_t begin = 0; begin < n; begin += chunk) {
@@ -414,30 +422,59 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
   for (int f = 0; f < num_faces; ++f) summary.faces[f].face_id = f + 1;
   std::vector<Eigen::Vector3d> feet(n);
   std::vector<int> face_ids(n, 0);
-  for (size_t i = 0; i < n; ++i) {
-    const PointLabel& l = labels[i];
-    if (!in.points[i].allFinite()) ++summary.invalid_points;
-    if (l.fit_status != LocalFitStatus::kOk && l.nearest_face_id > 0) ++summary.unreliable_fits;
-    switch (l.reason) {
-      case LabelReason::kLabelled:
-        ++summary.labelled;
-        summary.labelled_by_distance_only += l.by_distance_only;
-        break;
-      case LabelReason::kOutlier:
-        ++summary.outliers;
-        if (l.nearest_face_id > 0) ++summary.spikes;
-        break;
-      case LabelReason::kAmbiguous: ++summary.ambiguous; break;
-      case LabelReason::kDisagrees: ++summary.disagrees; break;
+  // Counted in parallel (integer sums: the same in any order).
+  struct Counts {
+    int invalid = 0, unreliable = 0, labelled = 0, by_distance = 0, outliers = 0, spikes = 0,
+        ambiguous = 0, disagrees = 0;
+    std::vector<int> points, nearest_unlabelled;  // per face
+  };
+  tbb::combinable<Counts> counts([&] {
+    Counts c;
+    c.points.assign(static_cast<size_t>(num_faces), 0);
+    c.nearest_unlabelled.assign(static_cast<size_t>(num_faces), 0);
+    return c;
+  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& r) {
+    Counts& c = counts.local();
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const PointLabel& l = labels[i];
+      if (!in.points[i].allFinite()) ++c.invalid;
+      if (l.fit_status != LocalFitStatus::kOk && l.nearest_face_id > 0) ++c.unreliable;
+      switch (l.reason) {
+        case LabelReason::kLabelled:
+          ++c.labelled;
+          c.by_distance += l.by_distance_only;
+          break;
+        case LabelReason::kOutlier:
+          ++c.outliers;
+          if (l.nearest_face_id > 0) ++c.spikes;
+          break;
+        case LabelReason::kAmbiguous: ++c.ambiguous; break;
+        case LabelReason::kDisagrees: ++c.disagrees; break;
+      }
+      if (l.face_id > 0) {
+        ++c.points[l.face_id - 1];
+        feet[i] = l.foot;
+        face_ids[i] = l.face_id;
+      } else if (l.nearest_face_id > 0) {
+        ++c.nearest_unlabelled[l.nearest_face_id - 1];
+      }
     }
-    if (l.face_id > 0) {
-      ++summary.faces[l.face_id - 1].points;
-      feet[i] = l.foot;
-      face_ids[i] = l.face_id;
-    } else if (l.nearest_face_id > 0) {
-      ++summary.faces[l.nearest_face_id - 1].nearest_unlabelled;
+  });
+  counts.combine_each([&](const Counts& c) {
+    summary.invalid_points += c.invalid;
+    summary.unreliable_fits += c.unreliable;
+    summary.labelled += c.labelled;
+    summary.labelled_by_distance_only += c.by_distance;
+    summary.outliers += c.outliers;
+    summary.spikes += c.spikes;
+    summary.ambiguous += c.ambiguous;
+    summary.disagrees += c.disagrees;
+    for (int f = 0; f < num_faces; ++f) {
+      summary.faces[f].points += c.points[f];
+      summary.faces[f].nearest_unlabelled += c.nearest_unlabelled[f];
     }
-  }
+  });
   const FaceCoverage coverage =
       ComputeFaceCoverage(model.mesh, num_faces, feet, face_ids, options.coverage_cell_mm);
   for (int f = 0; f < num_faces; ++f) {

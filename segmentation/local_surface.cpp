@@ -8,11 +8,8 @@
 #include <limits>
 #include <sstream>
 
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
-
 #include "cad/nurbs_surface.h"
+#include "segmentation/plane_costs.h"
 #include "segmentation/quadric_fit.h"
 
 namespace cadinspect {
@@ -21,6 +18,8 @@ namespace {
 using local_fit::Basis;
 using local_fit::FitCache;
 using local_fit::FitMasked;
+using local_fit::kPlaneCostBlock;
+using local_fit::PlaneHypothesisCosts;
 using local_fit::Matrix6d;
 using local_fit::QuadricFit;
 using local_fit::Residuals;
@@ -133,79 +132,65 @@ void BestPlaneThroughP(const Eigen::Vector3d& p, const std::vector<Eigen::Vector
                        const Eigen::Vector3d& fallback_normal, double band,
                        std::vector<char>* mask) {
   // The hypotheses are held coordinate by coordinate, and every hypothesis's cost is
-  // accumulated at once per neighbour (vectorised across hypotheses). Each cost is the same
-  // sum, term for term and in the same order, as one hypothesis at a time with an early exit
-  // once it exceeds the best so far (a stopped sum could only have been larger): the first
-  // hypothesis of least cost wins as before.
-  thread_local std::vector<double> nx, ny, nz, cost, near_norm;
-  thread_local std::vector<int> near;
-  nx.assign(1, fallback_normal.x());
-  ny.assign(1, fallback_normal.y());
-  nz.assign(1, fallback_normal.z());
-  near.clear();
-  near_norm.clear();
+  // accumulated over the neighbours at once (PlaneHypothesisCosts, vectorised across
+  // hypotheses). Each cost is the same sum, term for term and in the same order, as one
+  // hypothesis at a time with an early exit once it exceeds the best so far (a stopped sum
+  // could only have been larger): the first hypothesis of least cost wins as before.
+  constexpr size_t kMaxHypotheses = 1 + kHypothesisNeighbours * (kHypothesisNeighbours - 1) / 2;
+  constexpr size_t kCapacity = (kMaxHypotheses + kPlaneCostBlock - 1) / kPlaneCostBlock * kPlaneCostBlock;
+  alignas(32) double nx[kCapacity], ny[kCapacity], nz[kCapacity], cost[kCapacity];
+  double near_norm[kHypothesisNeighbours];
+  int near[kHypothesisNeighbours];
+  size_t hypotheses = 0, num_near = 0;
+  nx[0] = fallback_normal.x();
+  ny[0] = fallback_normal.y();
+  nz[0] = fallback_normal.z();
+  ++hypotheses;
   for (int i : order) {
     const double d = (q[i] - p).norm();
     if (d > 1e-9) {
-      near.push_back(i);
-      near_norm.push_back(d);
+      near[num_near] = i;
+      near_norm[num_near++] = d;
     }
-    if (static_cast<int>(near.size()) == kHypothesisNeighbours) break;
+    if (static_cast<int>(num_near) == kHypothesisNeighbours) break;
   }
-  for (size_t a = 0; a < near.size(); ++a) {
+  for (size_t a = 0; a < num_near; ++a) {
     const Eigen::Vector3d da = q[near[a]] - p;
-    for (size_t b = a + 1; b < near.size(); ++b) {
+    for (size_t b = a + 1; b < num_near; ++b) {
       const Eigen::Vector3d c = da.cross(q[near[b]] - p);
       const double c_norm = c.norm();
       if (c_norm >= kMinPairSine * near_norm[a] * near_norm[b]) {
-        nx.push_back(c.x() / c_norm);  // c.normalized()
-        ny.push_back(c.y() / c_norm);
-        nz.push_back(c.z() / c_norm);
+        nx[hypotheses] = c.x() / c_norm;  // c.normalized()
+        ny[hypotheses] = c.y() / c_norm;
+        nz[hypotheses++] = c.z() / c_norm;
       }
     }
   }
-  const size_t hypotheses = nx.size();
-  // Padded to whole SIMD pairs; the padding's costs are never read.
-  const size_t padded = (hypotheses + 1) & ~size_t{1};
-  nx.resize(padded, 0.0);
-  ny.resize(padded, 0.0);
-  nz.resize(padded, 0.0);
-  cost.assign(padded, 0.0);
-  double* const cost_h = cost.data();
-  const double* const nx_h = nx.data();
-  const double* const ny_h = ny.data();
-  const double* const nz_h = nz.data();
+  // Padded to whole blocks; the padding's costs are never read.
+  for (size_t h = hypotheses; h < kCapacity; ++h) nx[h] = ny[h] = nz[h] = 0.0;
+  // The finite neighbours' offsets from p and inverse band limits (independent of the
+  // hypothesis), in neighbour order.
+  thread_local std::vector<double> x, y, z, inv_limit;
+  x.resize(q.size());
+  y.resize(q.size());
+  z.resize(q.size());
+  inv_limit.resize(q.size());
+  size_t m = 0;
   for (size_t i = 0; i < q.size(); ++i) {
     if (!finite[i]) continue;
     const Eigen::Vector3d d = q[i] - p;
-    // Band limit of this neighbour (it does not depend on the hypothesis).
-    const double inv_limit = 1.0 / (band + 0.5 * kHypothesisCurvaturePerMm * d.squaredNorm());
-    const double x = d.x(), y = d.y(), z = d.z();
-#ifdef __SSE2__
-    // Two hypotheses per instruction, the scalar loop's operations in its order (no FMA).
-    const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y), vz = _mm_set1_pd(z);
-    const __m128d vinv = _mm_set1_pd(inv_limit), one = _mm_set1_pd(1.0);
-    for (size_t h = 0; h < padded; h += 2) {
-      const __m128d dot = _mm_add_pd(_mm_add_pd(_mm_mul_pd(vx, _mm_loadu_pd(nx_h + h)),
-                                                _mm_mul_pd(vy, _mm_loadu_pd(ny_h + h))),
-                                     _mm_mul_pd(vz, _mm_loadu_pd(nz_h + h)));
-      const __m128d t = _mm_mul_pd(dot, vinv);
-      // min(t^2, 1): equal to std::min but for which of two equal values it returns.
-      _mm_storeu_pd(cost_h + h, _mm_add_pd(_mm_loadu_pd(cost_h + h), _mm_min_pd(_mm_mul_pd(t, t), one)));
-    }
-#else
-    for (size_t h = 0; h < hypotheses; ++h) {
-      const double t = (x * nx_h[h] + y * ny_h[h] + z * nz_h[h]) * inv_limit;  // d.dot(n) / limit
-      cost_h[h] += std::min(t * t, 1.0);
-    }
-#endif
+    inv_limit[m] = 1.0 / (band + 0.5 * kHypothesisCurvaturePerMm * d.squaredNorm());
+    x[m] = d.x();
+    y[m] = d.y();
+    z[m++] = d.z();
   }
+  PlaneHypothesisCosts(nx, ny, nz, hypotheses, x.data(), y.data(), z.data(), inv_limit.data(), m, cost);
   double best_cost = std::numeric_limits<double>::infinity();
   Eigen::Vector3d best = fallback_normal;
   for (size_t h = 0; h < hypotheses; ++h) {
-    if (cost_h[h] < best_cost) {
-      best_cost = cost_h[h];
-      best = Eigen::Vector3d(nx_h[h], ny_h[h], nz_h[h]);
+    if (cost[h] < best_cost) {
+      best_cost = cost[h];
+      best = Eigen::Vector3d(nx[h], ny[h], nz[h]);
     }
   }
   PlaneBand(p, q, finite, p, best, band, mask);

@@ -14,14 +14,23 @@ bool FitMasked(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& q,
   // one for the normal equations; the residual sum of squares follows from them.
   int m = 0;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+  // The six distinct second moments (d_r d_c = d_c d_r exactly: the same sums as the full
+  // outer product's), mirrored after the loop.
+  double mxx = 0.0, myx = 0.0, mzx = 0.0, myy = 0.0, mzy = 0.0, mzz = 0.0;
   for (size_t i = 0; i < q.size(); ++i) {
     if (!mask[i]) continue;
     const Eigen::Vector3d d = q[i] - p;
     sum += d;
-    moment.noalias() += d * d.transpose();
+    mxx += d.x() * d.x();
+    myx += d.y() * d.x();
+    mzx += d.z() * d.x();
+    myy += d.y() * d.y();
+    mzy += d.z() * d.y();
+    mzz += d.z() * d.z();
     ++m;
   }
+  Eigen::Matrix3d moment;
+  moment << mxx, myx, mzx, myx, myy, mzy, mzx, mzy, mzz;
   if (m < 3) return false;
   const Eigen::Vector3d mean = sum / m;
   const Eigen::Matrix3d cov = moment / m - mean * mean.transpose();
