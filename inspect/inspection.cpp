@@ -454,11 +454,11 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
 
   Labelling labelling;
   SegmentationSummary seg;
-  std::vector<Eigen::Vector3d> points_in_cad;
+  // The scan in the CAD frame (the scan as read when registration found no pose).
+  const Scan in_cad = reg.has_pose() ? TransformScan(scan, reg.cad_from_scan) : Scan();
+  const std::vector<Eigen::Vector3d>& points_in_cad = reg.has_pose() ? in_cad.points : scan.points;
   std::vector<VerdictReason> stage_reasons;
   if (reg.has_pose()) {
-    const Scan in_cad = TransformScan(scan, reg.cad_from_scan);
-    points_in_cad = in_cad.points;
     seg = RunSegmentation(options.segmentation, projector, in_cad, &labelling, &prog);
     result->times.segmentation_seconds = seg.total_seconds;
     if (seg.termination == SegmentationSummary::Termination::kCancelled || prog.IsCancelled()) {
@@ -474,7 +474,6 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
     }
   } else {
     summary.termination = InspectionSummary::Termination::kRegistrationFailed;
-    points_in_cad = scan.points;
   }
   if (labelling.labels.size() != points_in_cad.size()) labelling.labels.assign(points_in_cad.size(), PointLabel{});
 

@@ -166,7 +166,8 @@ InlierRefinementResult RefineOnInliers(const InlierRefinementOptions& o, const S
         if (round == 0) pass_inlier = inlier;
         // Pairs on a face boundary stay out of the fit (Turk and Levoy's boundary rejection):
         // clutter touching the part (a fixture plane flush with a face) projects there.
-        PointToPlaneSystem system = tbb::parallel_reduce(
+        // Fixed blocks, fixed reduction order: the same sums, and pose, on every run.
+        PointToPlaneSystem system = tbb::parallel_deterministic_reduce(
             tbb::blocked_range<size_t>(0, n, 4096), PointToPlaneSystem(lp.centre),
             [&](const tbb::blocked_range<size_t>& range, PointToPlaneSystem acc) {
               for (size_t i = range.begin(); i != range.end(); ++i) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <unordered_map>
 
@@ -77,6 +78,18 @@ double OutlierFreeTrialProbability(double inlier_fraction, int sample_size, int 
 std::vector<size_t> SampleIndices(size_t n, size_t k, Rng* rng) {
   k = std::min(k, n);
   std::vector<size_t> out(k);
+  if (k >= n / 16 && n <= UINT32_MAX) {
+    // A large share of n: the permutation itself, cheaper than hashing k entries, with the
+    // same swaps and so the same sample as the sparse one below.
+    std::vector<uint32_t> perm(n);
+    for (size_t i = 0; i < n; ++i) perm[i] = static_cast<uint32_t>(i);
+    for (size_t i = 0; i < k; ++i) {
+      const size_t j = i + rng->UniformIndex(n - i);
+      out[i] = perm[j];
+      perm[j] = perm[i];
+    }
+    return out;
+  }
   std::unordered_map<size_t, size_t> swapped;  // virtual permutation of [0, n)
   auto at = [&](size_t i) {
     const auto it = swapped.find(i);

@@ -326,6 +326,8 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
     std::vector<size_t> finite_index;
     std::vector<Eigen::Vector3d> points;
     Eigen::AlignedBox3d box;
+    finite_index.reserve(scan.points.size());
+    points.reserve(scan.points.size());
     for (size_t i = 0; i < scan.points.size(); ++i) {
       if (!scan.points[i].allFinite()) continue;
       finite_index.push_back(i);

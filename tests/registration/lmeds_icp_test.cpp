@@ -1,6 +1,7 @@
 #include "registration/lmeds_icp.h"
 
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "tests/registration/analytic_part.h"
@@ -38,6 +39,26 @@ TEST(Lmeds, SampleIndicesAreDistinctAndInRange) {
   EXPECT_EQ(unique.size(), 500u);
   EXPECT_LT(*unique.rbegin(), 1000000u);
   EXPECT_EQ(SampleIndices(5, 10, &rng).size(), 5u);
+}
+
+// Large samples walk the permutation itself, small ones a hashed virtual one: the same swaps,
+// so the same sample from the same seed (a registration does not depend on which is used).
+TEST(Lmeds, SampleIndicesDenseAndSparseAgree) {
+  for (size_t k : {size_t{1000}, size_t{200000}, size_t{1000000}}) {
+    Rng a(11), b(11);
+    const size_t n = 1000000;
+    const std::vector<size_t> idx = SampleIndices(n, k, &a);
+    std::vector<size_t> reference(k);  // the virtual permutation, by hand
+    std::map<size_t, size_t> swapped;
+    auto at = [&](size_t i) { return swapped.count(i) ? swapped[i] : i; };
+    for (size_t i = 0; i < k; ++i) {
+      const size_t j = i + b.UniformIndex(n - i);
+      const size_t vi = at(i), vj = at(j);
+      reference[i] = vj;
+      swapped[j] = vi;
+    }
+    EXPECT_EQ(idx, reference) << "k " << k;
+  }
 }
 
 // Half the points lie at known distances 1 .. 50 from the surface, half on it: the median of
