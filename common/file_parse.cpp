@@ -206,6 +206,16 @@ void AdviseHugePages(void* data, size_t bytes) {
 #endif
 }
 
+void TouchPagesInParallel(void* data, size_t bytes) {
+  AdviseHugePages(data, bytes);
+  constexpr size_t kPage = 4096, kPagesPerTask = 512;  // tasks of one huge page
+  volatile char* p = static_cast<char*>(data);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, (bytes + kPage - 1) / kPage, kPagesPerTask),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      for (size_t k = range.begin(); k != range.end(); ++k) p[k * kPage] = 0;
+                    });
+}
+
 std::string LowerExtension(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   const size_t dot = path.find_last_of('.');

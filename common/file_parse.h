@@ -51,6 +51,10 @@ Status MapFile(const std::string& path, MappedFile* file);
 // call it on a large, not yet touched allocation before filling it. Page faults on 4 KiB
 // pages otherwise dominate reading a multi-million-point file. No effect elsewhere.
 void AdviseHugePages(void* data, size_t bytes);
+// AdviseHugePages, then the first write to every page of [data, data + bytes) from all cores
+// (TBB): for a large allocation about to be filled by a serial loop (a std::vector's resize),
+// whose page faults would otherwise come one at a time (0.2 s per 120 MB here).
+void TouchPagesInParallel(void* data, size_t bytes);
 
 // Lower-case extension without the dot ("scan.PLY" -> "ply"); "" when there is none.
 std::string LowerExtension(const std::string& path);
