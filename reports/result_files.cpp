@@ -1,5 +1,7 @@
 #include "reports/result_files.h"
 
+#include <tbb/task_group.h>
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -428,6 +430,15 @@ Status WriteResultFiles(const std::string& dir, const InspectionResult& result, 
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) return Status::InvalidInput(dir + ": cannot create the output directory");
+  // result.json's text (~0.1 s for a 664-face part, on one core) is built on a TBB worker
+  // while faces.csv and points.csv are written.
+  std::string json_text;
+  tbb::task_group json_task;
+  if (options.write_json) json_task.run([&] { json_text = ResultJsonText(result); });
+  struct Join {
+    tbb::task_group& task;
+    ~Join() { task.wait(); }  // also on an early return: the task reads result and writes json_text
+  } join{json_task};
   Status st;
   if (options.write_faces_csv && !(st = WriteFileAtomically(dir + "/" + kFacesCsvName, FacesCsvText(result))).ok()) return st;
   if (options.write_points_csv) {
@@ -445,7 +456,8 @@ Status WriteResultFiles(const std::string& dir, const InspectionResult& result, 
     if (!(st = file.Commit()).ok()) return st;
   }
   // result.json last: its presence marks a complete result directory.
-  if (options.write_json && !(st = WriteFileAtomically(dir + "/" + kResultJsonName, ResultJsonText(result))).ok()) return st;
+  json_task.wait();
+  if (options.write_json && !(st = WriteFileAtomically(dir + "/" + kResultJsonName, json_text)).ok()) return st;
   return Status::Ok();
 }
 
