@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <span>
 #include <string>
 #include <string_view>
@@ -55,6 +56,17 @@ void AdviseHugePages(void* data, size_t bytes);
 // (TBB): for a large allocation about to be filled by a serial loop (a std::vector's resize),
 // whose page faults would otherwise come one at a time (0.2 s per 120 MB here).
 void TouchPagesInParallel(void* data, size_t bytes);
+// Room for n elements in *v, its fresh pages first touched from all cores
+// (TouchPagesInParallel); the elements already there are kept.
+template <class T>
+void ReservePrefaulted(std::vector<T>* v, size_t n) {
+  if (v->capacity() >= n) return;
+  std::vector<T> fresh;
+  fresh.reserve(n);
+  TouchPagesInParallel(fresh.data(), n * sizeof(T));
+  fresh.insert(fresh.end(), std::make_move_iterator(v->begin()), std::make_move_iterator(v->end()));
+  v->swap(fresh);
+}
 
 // Lower-case extension without the dot ("scan.PLY" -> "ply"); "" when there is none.
 std::string LowerExtension(const std::string& path);

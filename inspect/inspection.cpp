@@ -220,8 +220,7 @@ Status InspectLabelledPoints(const InspectionOptions& options, const CadModel& m
   // all cores: the page faults of a serial resize took 0.2 s), filled in parallel; the
   // per-face index lists afterwards, in point order.
   result->points.clear();
-  result->points.reserve(n);
-  TouchPagesInParallel(result->points.data(), n * sizeof(PointRecord));
+  ReservePrefaulted(&result->points, n);
   result->points.resize(n);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
     for (size_t i = range.begin(); i != range.end(); ++i) {

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "acquisition/scan.h"
+#include "common/file_parse.h"
 #include "common/logging.h"
 #include "registration/coarse_alignment.h"
 #include "registration/icp.h"
@@ -142,7 +143,9 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
 std::vector<const SurfacePoint*> HitsOfAll(const SurfaceModel& fine, const std::vector<Eigen::Vector3d>& points,
                                            const std::vector<size_t>& refine_index, const Attempt& a,
                                            double radius_mm, std::vector<SurfacePoint>* rest) {
-  std::vector<const SurfacePoint*> out(points.size(), nullptr);
+  std::vector<const SurfacePoint*> out;
+  ReservePrefaulted(&out, points.size());
+  out.assign(points.size(), nullptr);
   const bool reuse = !a.refine_hits.empty() && a.refine_hits.size() == refine_index.size() &&
                      radius_mm <= a.refine_radius_mm;
   std::vector<uint8_t> known(points.size(), 0);
@@ -326,8 +329,9 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
     std::vector<size_t> finite_index;
     std::vector<Eigen::Vector3d> points;
     Eigen::AlignedBox3d box;
-    finite_index.reserve(scan.points.size());
-    points.reserve(scan.points.size());
+    // 32 MB per million points: their page faults from both cores, not one by one below.
+    ReservePrefaulted(&finite_index, scan.points.size());
+    ReservePrefaulted(&points, scan.points.size());
     for (size_t i = 0; i < scan.points.size(); ++i) {
       if (!scan.points[i].allFinite()) continue;
       finite_index.push_back(i);

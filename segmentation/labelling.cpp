@@ -300,7 +300,7 @@ class Labeller {
 // (no face within outlier_distance_mm counts as infinite).
 double MedianDistance(const MeshIndex& index, const Inputs& in, double radius_mm) {
   std::vector<size_t> finite;
-  finite.reserve(in.points.size());
+  ReservePrefaulted(&finite, in.points.size());
   for (size_t i = 0; i < in.points.size(); ++i) {
     if (in.points[i].allFinite()) finite.push_back(i);
   }
