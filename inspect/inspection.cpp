@@ -375,9 +375,9 @@ Status InspectLabelledPoints(const InspectionOptions& options, const CadModel& m
   bool same_band = true;
   size_t inspected_points = 0;
   for (const FaceResult& fr : result->faces) inspected_points += fr.inspected ? by_face[static_cast<size_t>(fr.id - 1)].size() : 0;
-  all_dev.reserve(inspected_points);
-  all_pts.reserve(inspected_points);
-  all_idx.reserve(inspected_points);
+  ReservePrefaulted(&all_dev, inspected_points);
+  ReservePrefaulted(&all_pts, inspected_points);
+  ReservePrefaulted(&all_idx, inspected_points);
   for (const FaceResult& fr : result->faces) {
     if (!fr.inspected) continue;
     same_band = same_band && fr.tolerance.lower_mm == spec.defaults.lower_mm && fr.tolerance.upper_mm == spec.defaults.upper_mm;
