@@ -24,7 +24,10 @@ cd "$work"
 export CADINSPECT_CACHE_DIR=$work/model-cache
 rm -rf "$CADINSPECT_CACHE_DIR"
 echo "load: $(uptime | sed 's/.*load average/load average/')"
+# Each run writes a fresh dev.csv: replacing the previous run's 72 MB file would add the
+# kernel's release of its cached pages (30-80 ms in rename) to the command's time.
 for run in 1 2 3; do
+  rm -f dev.csv
   /usr/bin/time -f "%e %U %S %M" -o deviation.time \
     "$build/app/cadinspect" deviation --cad "$model" --scan scan.ply --out dev.csv >deviation.out 2>deviation.err
   read -r wall user sys rss <deviation.time

@@ -39,8 +39,11 @@ EOF
 if [[ ! -f scan.ply ]]; then
   "$bin" simulate --cad "$model" --sensor sensor.yaml --seed 1 --out scan.ply --truth truth.json >/dev/null
 fi
+# Each run writes a fresh result directory, as inspecting a new part does: replacing a previous
+# run's 160 MB points.csv would add the kernel's release of its cached pages (30-80 ms).
 for run in cold warm; do
   [[ $run == cold ]] && rm -rf "$CADINSPECT_CACHE_DIR"
+  rm -rf result
   set +e
   /usr/bin/time -v "$bin" inspect --cad "$model" --scan scan.ply --tolerances tolerances.yaml --out result --report csv,json \
     >inspect.out 2>inspect.err
