@@ -161,11 +161,11 @@ void DrawFacePage(Context& ctx, const FaceImages& images) {
   const FaceResult& face = *ctx.result.face(images.face_id);
   const DeviationStatistics& s = face.stats;
   const double x = kMargin, w = ctx.content_width();
-  StartPage(ctx, "Face " + std::to_string(face.id) + " · " + FaceTitle(face) + " · " + FaceVerdictLabel(face));
+  StartPage(ctx, FaceTitle(face) + " · " + FaceVerdictLabel(face));
 
   // Title bar with the verdict badge.
   c.FillRect(x, 46, w, 30, kShade);
-  const std::string title = "Face " + std::to_string(face.id) + " — " + FaceTitle(face);
+  const std::string title = FaceTitle(face);
   c.Text(x + 8, 66, c.Fit(title, PdfFont::kBold, 13, w - 240), PdfFont::kBold, 13, kInk);
   const std::string sub = std::string(ToString(face.type)) + " · band " + Band(face.tolerance) + " mm";
   c.TextRight(x + w - 118, 65, sub, PdfFont::kRegular, 8.5, kMuted);

@@ -106,7 +106,8 @@ std::string BaseName(const std::string& path) {
 std::string Band(const FaceTolerance& t) { return Signed(t.lower_mm, 3) + " / " + Signed(t.upper_mm, 3); }
 
 std::string FaceTitle(const FaceResult& face) {
-  return face.name.empty() ? "face " + std::to_string(face.id) : face.name;
+  const std::string id = "Face " + std::to_string(face.id);
+  return face.name.empty() ? id : id + " — " + face.name;
 }
 
 void StartPage(Context& ctx, const std::string& bookmark) {

@@ -45,7 +45,7 @@ std::string Signed(double value, int decimals);
 std::string Count(int64_t value);  // thousands separated by thin spaces: "1 000 000"
 std::string BaseName(const std::string& path);
 std::string Band(const FaceTolerance& t);  // "−0.100 / +0.100"
-// The face's name or "face <id>" when it has none.
+// "Face <id> — <name>", or "Face <id>" when it has no name.
 std::string FaceTitle(const FaceResult& face);
 
 // Adds a page with the running header; bookmark (when not empty) points to it.

@@ -153,7 +153,7 @@ void DrawSummaryPage(Context& ctx) {
     const DeviationStatistics& s = f.stats;
     c.FillRect(x, y - 8, 56, 11, VerdictColour(f.verdict));
     c.TextCentred(x + 28, y, ToString(f.verdict), PdfFont::kBold, 6.5, {255, 255, 255});
-    std::string line = "Face " + std::to_string(f.id) + " " + FaceTitle(f) + ": min " + Signed(s.min_mm, 3) + ", max " +
+    std::string line = FaceTitle(f) + ": min " + Signed(s.min_mm, 3) + ", max " +
                        Signed(s.max_mm, 3) + " mm against band " + Band(f.tolerance) + " mm, " +
                        Fixed(s.percent_in_band, 1) + " % in band";
     auto page = ctx.face_page.find(f.id);
@@ -206,7 +206,7 @@ constexpr double kTableTop = kContentTop + 26;  // first row's top after heading
 std::vector<std::string> Cells(const FaceResult& f) {
   const DeviationStatistics& s = f.stats;
   const std::string form = f.form && f.form->fitted ? Fixed(f.form->form_error_mm, 3) : "–";
-  return {std::to_string(f.id), FaceTitle(f), ToString(f.type), Band(f.tolerance), Count(s.points),
+  return {std::to_string(f.id), f.name.empty() ? "–" : f.name, ToString(f.type), Band(f.tolerance), Count(s.points),
           Signed(s.mean_mm, 3), Fixed(s.sigma_mm, 3), Signed(s.min_mm, 3), Signed(s.max_mm, 3),
           Fixed(s.percent_in_band, 1), form, FaceVerdictLabel(f)};
 }
