@@ -3,6 +3,7 @@ cadinspect_add_library(NAME segmentation
     face_candidates.cpp
     face_coverage.cpp
     knn_index.cpp
+    label_counts.cpp
     labelling.cpp
     labelling_types.cpp
     local_surface.cpp
