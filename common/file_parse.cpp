@@ -207,8 +207,9 @@ void AdviseHugePages(void* data, size_t bytes) {
 }
 
 void TouchPagesInParallel(void* data, size_t bytes) {
-  AdviseHugePages(data, bytes);
   constexpr size_t kPage = 4096, kPagesPerTask = 512;  // tasks of one huge page
+  if (bytes < kPage * kPagesPerTask) return;  // under a huge page: a few faults, not worth a task
+  AdviseHugePages(data, bytes);
   volatile char* p = static_cast<char*>(data);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, (bytes + kPage - 1) / kPage, kPagesPerTask),
                     [&](const tbb::blocked_range<size_t>& range) {

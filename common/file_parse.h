@@ -54,7 +54,8 @@ Status MapFile(const std::string& path, MappedFile* file);
 void AdviseHugePages(void* data, size_t bytes);
 // AdviseHugePages, then the first write to every page of [data, data + bytes) from all cores
 // (TBB): for a large allocation about to be filled by a serial loop (a std::vector's resize),
-// whose page faults would otherwise come one at a time (0.2 s per 120 MB here).
+// whose page faults would otherwise come one at a time (0.2 s per 120 MB here). Nothing for
+// less than 2 MiB (one huge page).
 void TouchPagesInParallel(void* data, size_t bytes);
 // Room for n elements in *v, its fresh pages first touched from all cores
 // (TouchPagesInParallel); the elements already there are kept.

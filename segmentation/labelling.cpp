@@ -361,8 +361,8 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
   const size_t n = in.points.size();
   // Points in Morton order: consecutive points share k-d tree leaves, BVH nodes and faces.
   const std::vector<uint32_t> order = SpatialOrder(in.points);
-  // The k-d tree's build is serial, and so is the first touch of the labels (~200 MB of fresh
-  // pages, a tenth of a second or more): the two run side by side.
+  // The k-d tree's build is serial: the first touch of the labels (~200 MB of fresh pages, a
+  // tenth of a second or more) runs beside it.
   std::unique_ptr<KnnIndex> knn;
   double tree_seconds = 0.0;
   std::vector<PointLabel>& labels = labelling->labels;
@@ -373,13 +373,8 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
         tree_seconds = Seconds(tree_start);
       },
       [&] {
-        if (labels.capacity() < n) {
-          // ~200 bytes per point: on huge pages, 4 KiB page faults would cost a tenth of the run.
-          std::vector<PointLabel> fresh;
-          fresh.reserve(n);
-          AdviseHugePages(fresh.data(), n * sizeof(PointLabel));
-          labels.swap(fresh);
-        }
+        // ~200 bytes per point: 4 KiB page faults one by one would cost a tenth of the run.
+        ReservePrefaulted(&labels, n);
         labels.resize(n);
       });
   const Labeller labeller(options, projector, in, knn.get());
