@@ -39,12 +39,18 @@
 namespace cadinspect {
 namespace {
 
-QColor VerdictColour(const std::string& verdict) {
-  if (verdict == "PASS") return {60, 170, 70};
-  if (verdict == "REWORK") return {235, 150, 30};
-  if (verdict == "FAIL") return {210, 40, 40};
-  if (verdict == "INCONCLUSIVE") return {120, 110, 170};
-  return {170, 170, 170};  // NOT_INSPECTED
+QColor VerdictColour(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kPass: return {60, 170, 70};
+    case Verdict::kRework: return {235, 150, 30};
+    case Verdict::kFail: return {210, 40, 40};
+    case Verdict::kInconclusive: return {120, 110, 170};
+  }
+  return {120, 110, 170};
+}
+
+QColor FaceVerdictColour(const FaceResult& face) {
+  return face.inspected ? VerdictColour(face.verdict) : QColor(170, 170, 170);
 }
 
 QString Mm(double v, int decimals = 3) {
@@ -258,7 +264,7 @@ void MainWindow::SetResult(InspectionResult result, std::unique_ptr<CadModel> mo
   state_ = std::make_unique<ViewState>(result_);
   scene_->SetCad(model_ ? &model_->mesh : nullptr);
   const QString verdict = QString::fromStdString(ToString(result_.verdict));
-  const QColor c = VerdictColour(verdict.toStdString());
+  const QColor c = VerdictColour(result_.verdict);
   verdict_->setText(verdict);
   verdict_->setStyleSheet(QString("font-size: 22pt; font-weight: bold; color: white; background: %1; padding: 4px;")
                               .arg(c.name()));
@@ -282,7 +288,7 @@ void MainWindow::FillFaceList() {
                                     QString::number(result_.part.points), Mm(result_.part.mean_mm),
                                     Mm(result_.part.min_mm) + " / " + Mm(result_.part.max_mm)});
   part->setData(0, Qt::UserRole, 0);
-  part->setBackground(2, VerdictColour(ToString(result_.verdict)));
+  part->setBackground(2, VerdictColour(result_.verdict));
   faces_->addTopLevelItem(part);
   for (const FaceResult& f : result_.faces) {
     const std::string verdict = FaceVerdictString(f);
@@ -292,7 +298,7 @@ void MainWindow::FillFaceList() {
                                       QString::number(f.stats.points), Mm(f.stats.mean_mm),
                                       Mm(f.stats.min_mm) + " / " + Mm(f.stats.max_mm)});
     item->setData(0, Qt::UserRole, f.id);
-    item->setBackground(2, VerdictColour(verdict));
+    item->setBackground(2, FaceVerdictColour(f));
     item->setForeground(2, Qt::white);
     faces_->addTopLevelItem(item);
   }

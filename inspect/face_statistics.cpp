@@ -50,9 +50,15 @@ void SelectForPercentiles(std::vector<double>* values, const std::vector<double>
   Select(values, 0, n, ranks.data(), ranks.data() + ranks.size());
 }
 
+double PercentInBand(int64_t non_outliers, int64_t below_band, int64_t above_band) {
+  if (non_outliers <= 0) return DeviationStatistics::kNaN;
+  const double n = static_cast<double>(non_outliers);
+  return 100.0 * (n - static_cast<double>(below_band + above_band)) / n;
+}
+
 DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviation_mm,
                                                const std::vector<Eigen::Vector3d>& points_in_cad,
-                                               const std::vector<size_t>& indices, double lower_mm,
+                                               std::span<const size_t> indices, double lower_mm,
                                                double upper_mm, double outlier_distance_mm,
                                                double area_mm2, double coverage) {
   DeviationStatistics s;
@@ -105,7 +111,7 @@ DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviat
   s.p95_mm = SortedPercentile(kept, 0.95);
   s.p99_mm = SortedPercentile(kept, 0.99);
   s.p99_9_mm = SortedPercentile(kept, 0.999);
-  s.percent_in_band = 100.0 * (n - static_cast<double>(s.below_band + s.above_band)) / n;
+  s.percent_in_band = PercentInBand(s.non_outliers, s.below_band, s.above_band);
   if (s.sigma_mm > 0.0) {
     s.cp = (upper_mm - lower_mm) / (6.0 * s.sigma_mm);
     s.cpk = std::min(upper_mm - s.mean_mm, s.mean_mm - lower_mm) / (3.0 * s.sigma_mm);

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace cadinspect {
@@ -61,9 +62,13 @@ struct DeviationStatistics {
 // outlier_distance_mm: |d| beyond it is an outlier. area and coverage are copied through.
 DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviation_mm,
                                                const std::vector<Eigen::Vector3d>& points_in_cad,
-                                               const std::vector<size_t>& indices, double lower_mm,
+                                               std::span<const size_t> indices, double lower_mm,
                                                double upper_mm, double outlier_distance_mm,
                                                double area_mm2, double coverage);
+
+// The share of the non-outliers inside the band, percent: 100 (non_outliers - below_band -
+// above_band) / non_outliers; NaN when there are no non-outliers.
+double PercentInBand(int64_t non_outliers, int64_t below_band, int64_t above_band);
 
 // Percentile q in [0, 1] of sorted values (type 7); NaN when empty. `sorted` only needs the
 // two order statistics q reads in place (SelectForPercentiles).

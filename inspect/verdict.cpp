@@ -21,7 +21,7 @@ std::string Percent(double fraction) {
   return buf;
 }
 
-void Add(FaceResult* face, Verdict v, const std::string& code, const std::string& text) {
+void Add(FaceResult* face, Verdict v, ReasonCode code, const std::string& text) {
   face->reasons.push_back({v, face->id, code, "face " + std::to_string(face->id) + ": " + text});
 }
 
@@ -47,6 +47,34 @@ bool FromString(const std::string& text, Verdict* verdict) {
   for (Verdict v : {Verdict::kPass, Verdict::kRework, Verdict::kFail, Verdict::kInconclusive}) {
     if (text == ToString(v)) {
       *verdict = v;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* ToString(ReasonCode code) {
+  switch (code) {
+    case ReasonCode::kRegistrationUnreliable: return "registration_unreliable";
+    case ReasonCode::kSegmentationFailed: return "segmentation_failed";
+    case ReasonCode::kNoInspectedFace: return "no_inspected_face";
+    case ReasonCode::kDeficit: return "deficit";
+    case ReasonCode::kExcess: return "excess";
+    case ReasonCode::kForm: return "form";
+    case ReasonCode::kSize: return "size";
+    case ReasonCode::kFitFailed: return "fit_failed";
+    case ReasonCode::kTooFewPoints: return "too_few_points";
+    case ReasonCode::kCoverage: return "coverage";
+  }
+  return "no_inspected_face";
+}
+
+bool FromString(const std::string& text, ReasonCode* code) {
+  for (ReasonCode c : {ReasonCode::kRegistrationUnreliable, ReasonCode::kSegmentationFailed, ReasonCode::kNoInspectedFace,
+                       ReasonCode::kDeficit, ReasonCode::kExcess, ReasonCode::kForm, ReasonCode::kSize,
+                       ReasonCode::kFitFailed, ReasonCode::kTooFewPoints, ReasonCode::kCoverage}) {
+    if (text == ToString(c)) {
+      *code = c;
       return true;
     }
   }
@@ -82,7 +110,7 @@ void DecideFaceVerdict(const ToleranceSpec& spec, FaceResult* face) {
     std::ostringstream m;
     m << s.below_band << " of " << s.non_outliers << " points (" << Percent(s.below_band / n)
       << ") below the lower band " << Mm(t.lower_mm) << "; worst deficit " << Mm(s.worst_deficit.deviation_mm);
-    Add(face, Verdict::kFail, "deficit", m.str());
+    Add(face, Verdict::kFail, ReasonCode::kDeficit, m.str());
   }
   if (s.non_outliers > 0 && s.above_band / n > t.max_out_of_band_fraction) {
     rework = true;
@@ -92,7 +120,7 @@ void DecideFaceVerdict(const ToleranceSpec& spec, FaceResult* face) {
     m << s.above_band << " of " << s.non_outliers << " points (" << Percent(s.above_band / n)
       << ") above the upper band " << Mm(t.upper_mm) << "; worst excess " << Mm(s.worst_excess.deviation_mm)
       << "; about " << vol << " mm^3 to remove";
-    Add(face, Verdict::kRework, "excess", m.str());
+    Add(face, Verdict::kRework, ReasonCode::kExcess, m.str());
   }
 
   // Form tolerances: fixable by removal unless material is missing (then the band already
@@ -101,20 +129,26 @@ void DecideFaceVerdict(const ToleranceSpec& spec, FaceResult* face) {
   const bool has_form_tolerance = ft.flatness_mm || ft.cylindricity_mm || ft.circularity_mm || ft.sphericity_mm;
   if ((has_form_tolerance || t.size) && (!face->form || !face->form->fitted)) {
     inconclusive = true;
-    Add(face, Verdict::kInconclusive, "fit_failed",
+    Add(face, Verdict::kInconclusive, ReasonCode::kFitFailed,
         "form/size tolerance could not be checked: " + (face->form ? face->form->message : std::string("no form fit")));
   } else if (face->form && face->form->fitted) {
     const FormFitResult& f = *face->form;
-    const std::pair<const char*, const std::optional<double>*> checks[] = {
-        {"flatness", &ft.flatness_mm}, {"cylindricity", &ft.cylindricity_mm},
-        {"circularity", &ft.circularity_mm}, {"sphericity", &ft.sphericity_mm}};
-    for (const auto& [key, tol] : checks) {
+    struct Check {
+      const char* key;
+      const std::optional<double>* tolerance_mm;
+      bool flatness;
+    };
+    const Check checks[] = {{"flatness", &ft.flatness_mm, true},
+                            {"cylindricity", &ft.cylindricity_mm, false},
+                            {"circularity", &ft.circularity_mm, false},
+                            {"sphericity", &ft.sphericity_mm, false}};
+    for (const auto& [key, tol, flatness] : checks) {
       if (!*tol) continue;
-      const double zone = FormZone(f, std::string(key) == "flatness");
+      const double zone = FormZone(f, flatness);
       if (zone > **tol) {
         const Verdict v = strict ? Verdict::kFail : Verdict::kRework;
         (strict ? fail : rework) = true;
-        Add(face, v, "form", std::string(key) + " " + Mm(zone).substr(1) + " exceeds " + Mm(**tol).substr(1) +
+        Add(face, v, ReasonCode::kForm, std::string(key) + " " + Mm(zone).substr(1) + " exceeds " + Mm(**tol).substr(1) +
                                  (strict ? "" : " (removable: no material missing beyond the band)"));
       }
     }
@@ -123,7 +157,7 @@ void DecideFaceVerdict(const ToleranceSpec& spec, FaceResult* face) {
       const double dev = f.radius_mm - nominal;
       if (!std::isfinite(dev)) {
         inconclusive = true;
-        Add(face, Verdict::kInconclusive, "fit_failed", "size could not be checked: no nominal radius");
+        Add(face, Verdict::kInconclusive, ReasonCode::kFitFailed, "size could not be checked: no nominal radius");
       } else if (dev < t.size->lower_mm || dev > t.size->upper_mm) {
         // Radius too large on a shaft / too small on a hole is excess material.
         const bool excess = (dev > t.size->upper_mm) == (f.outward_sign > 0.0);
@@ -133,7 +167,7 @@ void DecideFaceVerdict(const ToleranceSpec& spec, FaceResult* face) {
         m << "radius " << f.radius_mm << " mm is " << Mm(dev) << " from nominal " << nominal << " mm, band ["
           << Mm(t.size->lower_mm) << ", " << Mm(t.size->upper_mm) << "] ("
           << (excess ? "excess material" : "material missing") << ")";
-        Add(face, v, "size", m.str());
+        Add(face, v, ReasonCode::kSize, m.str());
       }
     }
   }
@@ -142,56 +176,91 @@ void DecideFaceVerdict(const ToleranceSpec& spec, FaceResult* face) {
     const double half = 0.5 * *ft.profile_mm;
     if (s.min_mm < -half) {
       fail = true;
-      Add(face, Verdict::kFail, "form", "profile: deviation " + Mm(s.min_mm) + " outside the zone +-" + Mm(half).substr(1));
+      Add(face, Verdict::kFail, ReasonCode::kForm, "profile: deviation " + Mm(s.min_mm) + " outside the zone +-" + Mm(half).substr(1));
     } else if (s.max_mm > half) {
       const Verdict v = strict ? Verdict::kFail : Verdict::kRework;
       (strict ? fail : rework) = true;
-      Add(face, v, "form", "profile: deviation " + Mm(s.max_mm) + " outside the zone +-" + Mm(half).substr(1));
+      Add(face, v, ReasonCode::kForm, "profile: deviation " + Mm(s.max_mm) + " outside the zone +-" + Mm(half).substr(1));
     }
   }
 
   // Enough data to tell?
   if (s.non_outliers < t.min_points) {
     inconclusive = true;
-    Add(face, Verdict::kInconclusive, "too_few_points",
+    Add(face, Verdict::kInconclusive, ReasonCode::kTooFewPoints,
         std::to_string(s.non_outliers) + " points, fewer than min_points " + std::to_string(t.min_points));
   }
   if (s.coverage < t.min_coverage) {
     inconclusive = true;
-    Add(face, Verdict::kInconclusive, "coverage",
+    Add(face, Verdict::kInconclusive, ReasonCode::kCoverage,
         "coverage " + Percent(s.coverage) + " below min_coverage " + Percent(t.min_coverage));
   }
   face->verdict = fail ? Verdict::kFail
                        : inconclusive ? Verdict::kInconclusive : rework ? Verdict::kRework : Verdict::kPass;
 }
 
-void DecidePartVerdict(const ToleranceSpec& spec, InspectionResult* result) {
-  std::vector<VerdictReason> part_reasons;
-  const RegistrationSummary& reg = result->registration;
-  bool registration_bad = false;
-  if (spec.gating.require_reliable_registration && !reg.reliable()) {
-    registration_bad = true;
-    std::string flags;
-    for (RegistrationFlag f : reg.flags) flags += (flags.empty() ? "" : ", ") + std::string(ToString(f));
-    std::string text = std::string("registration is not reliable (") + ToString(reg.termination) +
-                       (flags.empty() ? "" : "; " + flags) + ")";
-    if (!reg.message.empty()) text += ": " + reg.message;
-    part_reasons.push_back({Verdict::kInconclusive, 0, "registration_unreliable", text});
+StageOutcomes StageOutcomes::Of(const InspectionResult& result) {
+  StageOutcomes stages;
+  stages.registration = &result.registration;
+  stages.segmentation = &result.segmentation;
+  stages.faces = &result.faces;
+  return stages;
+}
+
+namespace {
+
+// The part-level gates, in the order their reasons are listed. Each appends its reason when
+// it fires; every one of them means the part could not be told (INCONCLUSIVE).
+
+void SegmentationGate(const SegmentationSummary* seg, std::vector<VerdictReason>* reasons) {
+  if (!seg || seg->termination == SegmentationSummary::Termination::kNotRun || seg->ok()) return;
+  reasons->push_back({Verdict::kInconclusive, 0, ReasonCode::kSegmentationFailed,
+                      std::string("segmentation refused the registered scan (") + ToString(seg->termination) +
+                          "): " + seg->message});
+}
+
+void RegistrationGate(const GatingPolicy& gating, const RegistrationSummary* reg,
+                      std::vector<VerdictReason>* reasons) {
+  if (!gating.require_reliable_registration) return;
+  if (!reg) {
+    reasons->push_back({Verdict::kInconclusive, 0, ReasonCode::kRegistrationUnreliable,
+                        "registration is not reliable (not run)"});
+    return;
   }
+  if (reg->reliable()) return;
+  std::string flags;
+  for (RegistrationFlag f : reg->flags) flags += (flags.empty() ? "" : ", ") + std::string(ToString(f));
+  std::string text = std::string("registration is not reliable (") + ToString(reg->termination) +
+                     (flags.empty() ? "" : "; " + flags) + ")";
+  if (!reg->message.empty()) text += ": " + reg->message;
+  reasons->push_back({Verdict::kInconclusive, 0, ReasonCode::kRegistrationUnreliable, text});
+}
+
+void InspectedFaceGate(int inspected_faces, std::vector<VerdictReason>* reasons) {
+  if (inspected_faces > 0) return;
+  reasons->push_back({Verdict::kInconclusive, 0, ReasonCode::kNoInspectedFace, "no face was inspected"});
+}
+
+}  // namespace
+
+PartVerdict DecidePartVerdict(const ToleranceSpec& spec, const StageOutcomes& stages) {
+  static const std::vector<FaceResult> kNoFaces;
+  const std::vector<FaceResult>& faces = stages.faces ? *stages.faces : kNoFaces;
   int inspected = 0;
   bool any_fail = false, any_required_inconclusive = false, any_rework = false;
-  for (const FaceResult& f : result->faces) {
+  for (const FaceResult& f : faces) {
     if (!f.inspected) continue;
     ++inspected;
     any_fail = any_fail || f.verdict == Verdict::kFail;
     any_rework = any_rework || f.verdict == Verdict::kRework;
     any_required_inconclusive = any_required_inconclusive || (f.verdict == Verdict::kInconclusive && f.tolerance.required);
   }
-  if (inspected == 0) {
-    part_reasons.push_back({Verdict::kInconclusive, 0, "no_inspected_face", "no face was inspected"});
-  }
+  PartVerdict out;
+  SegmentationGate(stages.segmentation, &out.reasons);
+  RegistrationGate(spec.gating, stages.registration, &out.reasons);
+  InspectedFaceGate(inspected, &out.reasons);
   Verdict v = Verdict::kPass;
-  if (registration_bad || inspected == 0) {
+  if (!out.reasons.empty()) {
     v = Verdict::kInconclusive;
   } else if (any_fail && (spec.gating.fail_overrides_inconclusive || !any_required_inconclusive)) {
     v = Verdict::kFail;
@@ -200,24 +269,15 @@ void DecidePartVerdict(const ToleranceSpec& spec, InspectionResult* result) {
   } else if (any_rework) {
     v = Verdict::kRework;
   }
-  // Segmentation or other part-level reasons already present are kept in front.
-  std::vector<VerdictReason> reasons;
-  for (const VerdictReason& r : result->reasons) {
-    if (r.face_id == 0 && r.code != "registration_unreliable" && r.code != "no_inspected_face") reasons.push_back(r);
-  }
-  for (const VerdictReason& r : reasons) {
-    if (r.verdict == Verdict::kInconclusive) v = Verdict::kInconclusive;
-  }
-  reasons.insert(reasons.end(), part_reasons.begin(), part_reasons.end());
-  for (const FaceResult& f : result->faces) {
+  for (const FaceResult& f : faces) {
     if (!f.inspected || f.verdict == Verdict::kPass) continue;
     for (VerdictReason r : f.reasons) {
       if (r.verdict == Verdict::kInconclusive && !f.tolerance.required) r.text += " (face not required: not gated)";
-      reasons.push_back(r);
+      out.reasons.push_back(r);
     }
   }
-  result->reasons = std::move(reasons);
-  result->verdict = v;
+  out.verdict = v;
+  return out;
 }
 
 }  // namespace cadinspect

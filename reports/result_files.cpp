@@ -159,15 +159,16 @@ void StatsFromJson(const Json& j, DeviationStatistics* s) {
 }
 
 Json ReasonJson(const VerdictReason& r) {
-  return Json{{"verdict", ToString(r.verdict)}, {"face_id", r.face_id}, {"code", r.code}, {"text", r.text}};
+  return Json{{"verdict", ToString(r.verdict)}, {"face_id", r.face_id}, {"code", ToString(r.code)}, {"text", r.text}};
 }
-VerdictReason ReadReason(const Json& j) {
-  VerdictReason r;
-  FromString(j.at("verdict").get<std::string>(), &r.verdict);
-  r.face_id = j.value("face_id", 0);
-  r.code = j.at("code").get<std::string>();
-  r.text = j.at("text").get<std::string>();
-  return r;
+// The reason in j; false (with *unknown the code's text) when its code is not one this build knows.
+bool ReadReason(const Json& j, VerdictReason* r, std::string* unknown) {
+  FromString(j.at("verdict").get<std::string>(), &r->verdict);
+  r->face_id = j.value("face_id", 0);
+  *unknown = j.at("code").get<std::string>();
+  if (!FromString(*unknown, &r->code)) return false;
+  r->text = j.at("text").get<std::string>();
+  return true;
 }
 
 const std::pair<const char*, std::optional<double> FormTolerances::*> kFormTolerances[] = {
@@ -405,14 +406,14 @@ std::string FacesCsvText(const InspectionResult& result) {
          "radius_deviation_mm,axis_angle_deg,position_mm,reasons\n";
   for (const FaceResult& f : result.faces) {
     std::string reasons;
-    for (const VerdictReason& r : f.reasons) reasons += (reasons.empty() ? "" : "; ") + r.code;
+    for (const VerdictReason& r : f.reasons) reasons += (reasons.empty() ? "" : "; ") + std::string(ToString(r.code));
     const std::string flags = std::string(f.inspected ? "true" : "false") + (f.tolerance.required ? ",true" : ",false");
     AppendFaceRow(std::to_string(f.id), f.name, ToString(f.type), FaceVerdictString(f), flags, f.stats,
                   f.form && f.form->fitted ? &*f.form : nullptr, reasons, &out);
   }
   std::string part_reasons;
   for (const VerdictReason& r : result.reasons) {
-    if (r.face_id == 0) part_reasons += (part_reasons.empty() ? "" : "; ") + r.code;
+    if (r.face_id == 0) part_reasons += (part_reasons.empty() ? "" : "; ") + std::string(ToString(r.code));
   }
   AppendFaceRow("part", "", "", ToString(result.verdict), ",", result.part, nullptr, part_reasons, &out);
   return out;
@@ -477,7 +478,11 @@ Status ReadResultFiles(const std::string& dir, InspectionResult* result) {
     if (!FromString(j.at("verdict").get<std::string>(), &out.verdict)) {
       return Status::InvalidInput(path + ": verdict '" + j.at("verdict").get<std::string>() + "' is unknown");
     }
-    for (const Json& r : j.at("reason_details")) out.reasons.push_back(ReadReason(r));
+    std::string code;
+    auto unknown_code = [&] { return Status::InvalidInput(path + ": reason code '" + code + "' is unknown"); };
+    for (const Json& rj : j.at("reason_details")) {
+      if (!ReadReason(rj, &out.reasons.emplace_back(), &code)) return unknown_code();
+    }
     const Json& in = j.at("inputs");
     out.inputs = {in.at("cad_path").get<std::string>(), in.at("scan_path").get<std::string>(),
                   in.at("tolerance_path").get<std::string>(), in.at("spec_name").get<std::string>(),
@@ -528,7 +533,9 @@ Status ReadResultFiles(const std::string& dir, InspectionResult* result) {
       f.tolerance.name = f.name;
       StatsFromJson(fj, &f.stats);
       if (fj.at("form").is_object()) f.form = ReadForm(fj.at("form"));
-      for (const Json& rj : fj.at("reasons")) f.reasons.push_back(ReadReason(rj));
+      for (const Json& rj : fj.at("reasons")) {
+        if (!ReadReason(rj, &f.reasons.emplace_back(), &code)) return unknown_code();
+      }
       out.faces.push_back(std::move(f));
     }
   } catch (const nlohmann::json::exception& e) {

@@ -1,5 +1,8 @@
 #include "inspect/verdict.h"
 
+#include <set>
+#include <string>
+
 #include "inspect/inspection_result.h"
 #include "tests/testing/testing.h"
 
@@ -29,12 +32,19 @@ RegistrationSummary ReliableRegistration() {
   return r;
 }
 
+// The part verdict of r's own stage outcomes, written back into r.
+void DecidePart(const ToleranceSpec& spec, InspectionResult* r) {
+  PartVerdict verdict = DecidePartVerdict(spec, StageOutcomes::Of(*r));
+  r->verdict = verdict.verdict;
+  r->reasons = std::move(verdict.reasons);
+}
+
 InspectionResult Part(std::vector<FaceResult> faces, const ToleranceSpec& spec) {
   InspectionResult result;
   result.registration = ReliableRegistration();
   result.faces = std::move(faces);
   for (FaceResult& f : result.faces) DecideFaceVerdict(spec, &f);
-  DecidePartVerdict(spec, &result);
+  DecidePart(spec, &result);
   return result;
 }
 
@@ -51,6 +61,55 @@ TEST(Verdict, StringsAndExitCodes) {
   FaceResult f;
   f.inspected = false;
   EXPECT_EQ(FaceVerdictString(f), "NOT_INSPECTED");
+}
+
+TEST(Verdict, ReasonCodeStringsRoundTrip) {
+  const ReasonCode all[] = {ReasonCode::kRegistrationUnreliable, ReasonCode::kSegmentationFailed,
+                            ReasonCode::kNoInspectedFace, ReasonCode::kDeficit, ReasonCode::kExcess,
+                            ReasonCode::kForm, ReasonCode::kSize, ReasonCode::kFitFailed,
+                            ReasonCode::kTooFewPoints, ReasonCode::kCoverage};
+  std::set<std::string> texts;
+  for (ReasonCode c : all) {
+    ReasonCode back;
+    ASSERT_TRUE(FromString(ToString(c), &back)) << ToString(c);
+    EXPECT_EQ(back, c);
+    texts.insert(ToString(c));
+  }
+  EXPECT_EQ(texts.size(), std::size(all));  // every code its own key
+  EXPECT_STREQ(ToString(ReasonCode::kRegistrationUnreliable), "registration_unreliable");
+  ReasonCode code;
+  EXPECT_FALSE(FromString("PASS", &code));
+}
+
+// A segmentation that refused the registered scan is an explicit input of the part verdict:
+// INCONCLUSIVE whatever the faces say, its reason first; a segmentation that did not run
+// (no pose) or succeeded does not gate.
+TEST(Verdict, SegmentationRefusalIsInconclusive) {
+  ToleranceSpec spec;
+  FaceResult dent = GoodFace(1);
+  dent.stats.below_band = 50;
+  InspectionResult r;
+  r.registration = ReliableRegistration();
+  r.registration.flags.push_back(RegistrationFlag::kResidualTooHigh);
+  r.faces = {dent};
+  DecideFaceVerdict(spec, &r.faces[0]);
+  r.segmentation.termination = SegmentationSummary::Termination::kPoseMismatch;
+  r.segmentation.message = "median distance 3 mm";
+  DecidePart(spec, &r);
+  EXPECT_EQ(r.verdict, Verdict::kInconclusive);
+  ASSERT_GE(r.reasons.size(), 3u);
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kSegmentationFailed);
+  EXPECT_THAT(r.reasons[0].text, HasSubstr("pose_mismatch"));
+  EXPECT_THAT(r.reasons[0].text, HasSubstr("median distance 3 mm"));
+  EXPECT_EQ(r.reasons[1].code, ReasonCode::kRegistrationUnreliable);
+  EXPECT_EQ(r.reasons[2].code, ReasonCode::kDeficit);
+  for (auto t : {SegmentationSummary::Termination::kNotRun, SegmentationSummary::Termination::kSuccess}) {
+    r.segmentation.termination = t;
+    spec.gating.require_reliable_registration = false;
+    DecidePart(spec, &r);
+    EXPECT_EQ(r.verdict, Verdict::kFail) << ToString(t);
+    EXPECT_EQ(r.reasons[0].code, ReasonCode::kDeficit);
+  }
 }
 
 // docs/verdict_rules.md, example 1: everything in band and covered.
@@ -74,7 +133,7 @@ TEST(Verdict, ExcessOnlyIsRework) {
   EXPECT_EQ(r.faces[1].verdict, Verdict::kRework);
   ASSERT_EQ(r.reasons.size(), 1u);
   EXPECT_EQ(r.reasons[0].face_id, 2);
-  EXPECT_EQ(r.reasons[0].code, "excess");
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kExcess);
   EXPECT_THAT(r.reasons[0].text, HasSubstr("worst excess +0.3000 mm"));
   EXPECT_THAT(r.reasons[0].text, HasSubstr("1.5 mm^3 to remove"));
 }
@@ -90,7 +149,7 @@ TEST(Verdict, DeficitIsFail) {
   const InspectionResult r = Part({dent, bump}, spec);
   EXPECT_EQ(r.verdict, Verdict::kFail);
   EXPECT_EQ(r.faces[0].verdict, Verdict::kFail);
-  EXPECT_EQ(r.reasons[0].code, "deficit");
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kDeficit);
 }
 
 TEST(Verdict, AllowedFractionTolerratesIsolatedPoints) {
@@ -112,8 +171,8 @@ TEST(Verdict, UncoveredRequiredFaceIsInconclusive) {
   InspectionResult r = Part({GoodFace(1), hidden}, spec);
   EXPECT_EQ(r.verdict, Verdict::kInconclusive);
   ASSERT_EQ(r.reasons.size(), 2u);
-  EXPECT_EQ(r.reasons[0].code, "too_few_points");
-  EXPECT_EQ(r.reasons[1].code, "coverage");
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kTooFewPoints);
+  EXPECT_EQ(r.reasons[1].code, ReasonCode::kCoverage);
   EXPECT_THAT(r.reasons[1].text, HasSubstr("face 2: coverage 1 % below min_coverage 30 %"));
   // Not required: reported, not gated.
   hidden.tolerance.required = false;
@@ -158,16 +217,16 @@ TEST(Verdict, UnreliableRegistrationIsInconclusive) {
   r.registration.flags.push_back(RegistrationFlag::kResidualTooHigh);
   r.faces = {dent};
   DecideFaceVerdict(spec, &r.faces[0]);
-  DecidePartVerdict(spec, &r);
+  DecidePart(spec, &r);
   EXPECT_EQ(r.verdict, Verdict::kInconclusive);
-  EXPECT_EQ(r.reasons[0].code, "registration_unreliable");
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kRegistrationUnreliable);
   EXPECT_THAT(r.reasons[0].text, HasSubstr("residual_too_high"));
   // Deciding twice does not duplicate the part-level reason.
-  DecidePartVerdict(spec, &r);
-  EXPECT_EQ(r.reasons[0].code, "registration_unreliable");
-  EXPECT_NE(r.reasons[1].code, "registration_unreliable");
+  DecidePart(spec, &r);
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kRegistrationUnreliable);
+  EXPECT_NE(r.reasons[1].code, ReasonCode::kRegistrationUnreliable);
   spec.gating.require_reliable_registration = false;
-  DecidePartVerdict(spec, &r);
+  DecidePart(spec, &r);
   EXPECT_EQ(r.verdict, Verdict::kFail);
 }
 
@@ -176,7 +235,7 @@ TEST(Verdict, NoInspectedFaceIsInconclusive) {
   f.inspected = false;
   const InspectionResult r = Part({f}, ToleranceSpec{});
   EXPECT_EQ(r.verdict, Verdict::kInconclusive);
-  EXPECT_EQ(r.reasons[0].code, "no_inspected_face");
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kNoInspectedFace);
 }
 
 FormFitResult Fitted(double form_error, double radius_dev, double outward_sign) {
@@ -199,7 +258,7 @@ TEST(Verdict, FormErrorIsReworkUnlessStrict) {
   f.form->minimum_zone_mm = 0.045;
   InspectionResult r = Part({f}, spec);
   EXPECT_EQ(r.verdict, Verdict::kRework);
-  EXPECT_EQ(r.reasons[0].code, "form");
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kForm);
   EXPECT_THAT(r.reasons[0].text, HasSubstr("flatness 0.0450 mm exceeds 0.0300 mm"));  // minimum zone used
   spec.gating.form_errors = FormErrorPolicy::kStrict;
   EXPECT_EQ(Part({f}, spec).verdict, Verdict::kFail);
@@ -233,7 +292,7 @@ TEST(Verdict, FormToleranceWithoutFitIsInconclusive) {
   f.tolerance.form.flatness_mm = 0.03;
   const InspectionResult r = Part({f}, ToleranceSpec{});
   EXPECT_EQ(r.verdict, Verdict::kInconclusive);
-  EXPECT_EQ(r.reasons[0].code, "fit_failed");
+  EXPECT_EQ(r.reasons[0].code, ReasonCode::kFitFailed);
 }
 
 TEST(Verdict, ProfileZoneAboutNominal) {

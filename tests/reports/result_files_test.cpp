@@ -98,6 +98,7 @@ TEST(ResultFiles, ReadBackGivesTheSameResult) {
   for (size_t i = 0; i < back.reasons.size(); ++i) {
     EXPECT_EQ(back.reasons[i].text, p.result.reasons[i].text);
     EXPECT_EQ(back.reasons[i].verdict, p.result.reasons[i].verdict);
+    EXPECT_EQ(back.reasons[i].code, p.result.reasons[i].code);
   }
   EXPECT_EQ(back.registration.termination, p.result.registration.termination);
   EXPECT_EQ(back.registration.reliable(), p.result.registration.reliable());
@@ -152,6 +153,17 @@ TEST(ResultFiles, ReadErrorsNameTheFile) {
   std::ofstream(dir + "/result.json") << json;
   st = ReadResultFiles(dir, &r);
   EXPECT_THAT(st.message(), HasSubstr("schema_version 99 is not supported"));
+
+  // A reason code this build does not know is named, not dropped.
+  ASSERT_TRUE(WriteResultFiles(dir, p.result).ok());
+  json = testing::ReadFile(dir + "/result.json");
+  const std::string code = "\"code\": \"";
+  ASSERT_NE(json.find(code), std::string::npos);
+  json.insert(json.find(code) + code.size(), "no_such_");
+  std::ofstream(dir + "/result.json") << json;
+  st = ReadResultFiles(dir, &r);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
+  EXPECT_THAT(st.message(), HasSubstr("result.json: reason code 'no_such_"));
 
   ASSERT_TRUE(WriteResultFiles(dir, p.result).ok());
   std::ofstream(dir + "/points.csv", std::ios::app) << "5,1,2\n";
