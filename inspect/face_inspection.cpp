@@ -122,7 +122,7 @@ std::optional<FormFitResult> FitFaceForm(const InspectionOptions& options, doubl
 
 FaceInspectionFigures InspectFace(const InspectionOptions& options, double outlier_distance_mm, const Face& face,
                                   const FaceTolerance& tolerance, const FaceSegmentationStats* coverage,
-                                  std::span<const size_t> index, const Labelling& labelling,
+                                  const std::vector<size_t>& index, const Labelling& labelling,
                                   const std::vector<uint8_t>& mislabelled, std::vector<PointRecord>* records,
                                   FaceResult* result) {
   FaceInspectionFigures figures;

@@ -6,7 +6,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
-#include <span>
 #include <vector>
 
 #include "cad/cad_model.h"
@@ -29,7 +28,7 @@ struct FaceInspectionFigures {
 // FindMislabelledPoints, or empty. No verdict yet (DecideFaceVerdict).
 FaceInspectionFigures InspectFace(const InspectionOptions& options, double outlier_distance_mm, const Face& face,
                                   const FaceTolerance& tolerance, const FaceSegmentationStats* coverage,
-                                  std::span<const size_t> index, const Labelling& labelling,
+                                  const std::vector<size_t>& index, const Labelling& labelling,
                                   const std::vector<uint8_t>& mislabelled, std::vector<PointRecord>* records,
                                   FaceResult* result);
 

@@ -58,7 +58,7 @@ double PercentInBand(int64_t non_outliers, int64_t below_band, int64_t above_ban
 
 DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviation_mm,
                                                const std::vector<Eigen::Vector3d>& points_in_cad,
-                                               std::span<const size_t> indices, double lower_mm,
+                                               const std::vector<size_t>& indices, double lower_mm,
                                                double upper_mm, double outlier_distance_mm,
                                                double area_mm2, double coverage) {
   DeviationStatistics s;

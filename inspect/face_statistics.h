@@ -8,7 +8,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <span>
 #include <vector>
 
 namespace cadinspect {
@@ -62,7 +61,7 @@ struct DeviationStatistics {
 // outlier_distance_mm: |d| beyond it is an outlier. area and coverage are copied through.
 DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviation_mm,
                                                const std::vector<Eigen::Vector3d>& points_in_cad,
-                                               std::span<const size_t> indices, double lower_mm,
+                                               const std::vector<size_t>& indices, double lower_mm,
                                                double upper_mm, double outlier_distance_mm,
                                                double area_mm2, double coverage);
 

@@ -16,9 +16,8 @@ void Exclude(size_t k, FacePoints* face) {
 
 }  // namespace
 
-FacePoints GatherFacePoints(std::span<const size_t> index, const std::vector<PointRecord>& records) {
-  FacePoints face;
-  face.index = index;
+FacePoints GatherFacePoints(const std::vector<size_t>& index, const std::vector<PointRecord>& records) {
+  FacePoints face{index, {}, {}, {}};
   face.p_in_cad.resize(index.size());
   face.deviation_mm.resize(index.size());
   face.excluded.assign(index.size(), 0);

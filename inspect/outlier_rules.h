@@ -7,7 +7,6 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "inspect/inspection_result.h"
@@ -18,13 +17,13 @@ class CadProjector;
 
 // The points labelled with one face while the rules run (#F each).
 struct FacePoints {
-  std::span<const size_t> index;          // scan indices, ascending (PointsByFace)
+  const std::vector<size_t>& index;       // scan indices, ascending (PointsByFace)
   std::vector<Eigen::Vector3d> p_in_cad;  // mm
   std::vector<double> deviation_mm;       // signed deviation; NaN once excluded
   std::vector<uint8_t> excluded;          // 1: an outlier by one of the rules
 };
 // The face's points (index into records) with their deviations, none excluded.
-FacePoints GatherFacePoints(std::span<const size_t> index, const std::vector<PointRecord>& records);
+FacePoints GatherFacePoints(const std::vector<size_t>& index, const std::vector<PointRecord>& records);
 
 // Re-projection of suspected mislabels: every labelled point of an inspected face lying
 // outside its band (but within outlier_distance_mm) is projected onto the whole CAD; when
