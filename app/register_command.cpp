@@ -60,11 +60,17 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
   app.add_option("--initial-pose", initial_path, "start from cad_from_scan of this pose JSON");
   app.add_option("--coarse", coarse_text, "coarse alignment from any pose: auto, always, never");
   app.add_option("--seed", options.seed, "seed of every random choice");
-  app.add_option("--sample-size", options.sample_size, "N_S, points per LMedS subsample");
-  app.add_option("--trials", options.num_trials, "N_T, LMedS subsamples");
-  app.add_option("--tau", options.convergence_tolerance, "ICP stopping tolerance tau (d_{k-1} - d_k < tau sigma^2)");
-  app.add_option("--inlier-factor", options.inlier_factor, "inliers: distance <= factor * robust scale s");
-  app.add_option("--max-rms", options.max_rms_residual_mm, "inlier RMS above this (mm) flags residual_too_high");
+  app.add_option("--sample-size", options.lmeds.sample_size, "N_S, points per LMedS subsample");
+  app.add_option("--trials", options.lmeds.num_trials, "N_T, LMedS subsamples");
+  app.add_option_function<double>(
+      "--tau",
+      [&](double tau) { options.lmeds.icp.convergence_tolerance = options.inlier_icp.convergence_tolerance = tau; },
+      "ICP stopping tolerance tau (d_{k-1} - d_k < tau sigma^2) of the LMedS and inlier ICPs");
+  app.add_option_function<double>(
+      "--inlier-factor",
+      [&](double k) { options.lmeds.inlier_factor = options.refinement.inlier_factor = k; },
+      "inliers: distance <= factor * robust scale s (LMedS stage and refinement)");
+  app.add_option("--max-rms", options.reliability.max_rms_residual_mm, "inlier RMS above this (mm) flags residual_too_high");
   app.add_flag("--no-exact", no_exact, "refine on the tessellation instead of the exact NURBS");
   app.add_flag("-v,--verbose", verbose, "print the full registration report");
   int exit_code = 0;
@@ -103,15 +109,15 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
       RunRegistration(options, model, projector->index(), projector.get(), scan, &progress, initial);
   std::cout << (verbose ? summary.FullReport() : summary.BriefReport() + "\n");
   switch (summary.termination) {
-    case RegistrationTermination::kBadInput: return FailCommand(kName, Status::InvalidInput(scan_path + ": " + summary.message));
-    case RegistrationTermination::kCancelled: return FailCommand(kName, Status::Cancelled(summary.message));
+    case RegistrationSummary::Termination::kBadInput: return FailCommand(kName, Status::InvalidInput(scan_path + ": " + summary.message));
+    case RegistrationSummary::Termination::kCancelled: return FailCommand(kName, Status::Cancelled(summary.message));
     default: break;
   }
-  if (!aligned_path.empty() && summary.has_pose()) {
+  if (!aligned_path.empty() && summary.ok()) {
     if (Status st = WriteScan(aligned_path, AlignedScan(scan, summary, *projector), aligned_format); !st.ok()) return FailCommand(kName, st);
   }
   if (Status st = WriteRegistrationJson(out_path, summary); !st.ok()) return FailCommand(kName, st);
-  std::cout << "wrote " << out_path << (aligned_path.empty() || !summary.has_pose() ? "" : ", " + aligned_path) << "\n";
+  std::cout << "wrote " << out_path << (aligned_path.empty() || !summary.ok() ? "" : ", " + aligned_path) << "\n";
   return summary.reliable() ? 0 : 30;
 }
 

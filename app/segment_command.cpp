@@ -127,7 +127,7 @@ int RunSegmentCommand(const std::vector<std::string>& args) {
     const RegistrationSummary reg = RunRegistration(RegistrationOptions(), model, projector->index(),
                                                     projector.get(), scan, &progress);
     std::cout << reg.BriefReport() << "\n";
-    if (!reg.has_pose()) return FailCommand(kName, Status::InvalidInput(scan_path + ": registration found no pose: " + reg.message));
+    if (!reg.ok()) return FailCommand(kName, Status::InvalidInput(scan_path + ": registration found no pose: " + reg.message));
     cad_from_scan = reg.cad_from_scan;
   }
 

@@ -143,7 +143,7 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
   RegistrationSummary reg;
   const SteadyTime registration_start = SteadyNow();
   if (options.skip_registration) {
-    reg.termination = RegistrationTermination::kConverged;
+    reg.termination = RegistrationSummary::Termination::kConverged;
     reg.cad_from_scan = initial_cad_from_scan;
     reg.num_points = scan.size();
     reg.message = "registration skipped: the initial pose was trusted";
@@ -153,7 +153,7 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
     reg = RunRegistration(options.registration, model, projector.index(), &projector, scan, &prog, initial_cad_from_scan);
   }
   result->times.registration_seconds = SecondsSince(registration_start);
-  if (prog.IsCancelled() || reg.termination == RegistrationTermination::kCancelled) {
+  if (prog.IsCancelled() || reg.termination == RegistrationSummary::Termination::kCancelled) {
     summary.termination = InspectionSummary::Termination::kCancelled;
     summary.message = "cancelled";
     return summary;
@@ -162,9 +162,9 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
   Labelling labelling;
   SegmentationSummary seg;
   // The scan in the CAD frame (the scan as read when registration found no pose).
-  const Scan in_cad = reg.has_pose() ? TransformScan(scan, reg.cad_from_scan) : Scan();
-  const std::vector<Eigen::Vector3d>& points_in_cad = reg.has_pose() ? in_cad.points : scan.points;
-  if (reg.has_pose()) {
+  const Scan in_cad = reg.ok() ? TransformScan(scan, reg.cad_from_scan) : Scan();
+  const std::vector<Eigen::Vector3d>& points_in_cad = reg.ok() ? in_cad.points : scan.points;
+  if (reg.ok()) {
     seg = RunSegmentation(options.segmentation, projector, in_cad, &labelling, &prog);
     result->times.segmentation_seconds = seg.total_seconds;
     if (seg.termination == SegmentationSummary::Termination::kCancelled || prog.IsCancelled()) {
@@ -180,7 +180,7 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
   if (labelling.labels.size() != points_in_cad.size()) labelling.labels.assign(points_in_cad.size(), PointLabel{});
 
   Status st = InspectLabelledPoints(options, model, spec, points_in_cad, labelling, reg, seg, result, &prog,
-                                    reg.has_pose() ? &projector : nullptr);
+                                    reg.ok() ? &projector : nullptr);
   if (!st.ok()) return invalid(st.message());
   if (summary.termination == InspectionSummary::Termination::kNotRun) {
     summary.termination = InspectionSummary::Termination::kSuccess;

@@ -29,7 +29,18 @@ bool CoarseAlignmentOptions::Check(std::string* error) const {
     return fail("degenerate_moment_ratio", degenerate_moment_ratio, "in [0, 1)");
   }
   if (!(ambiguity_score_ratio >= 1.0)) return fail("ambiguity_score_ratio", ambiguity_score_ratio, ">= 1");
+  if (!(same_pose_rotation_deg > 0.0 && same_pose_rotation_deg < 180.0)) {
+    return fail("same_pose_rotation_deg", same_pose_rotation_deg, "in (0, 180)");
+  }
+  if (!(same_pose_translation_fraction > 0.0 && same_pose_translation_fraction < 1.0)) {
+    return fail("same_pose_translation_fraction", same_pose_translation_fraction, "in (0, 1)");
+  }
   return true;
+}
+
+bool IsSamePose(const CoarseAlignmentOptions& options, const PoseError& e, double cad_extent_mm) {
+  return e.rotation_deg < options.same_pose_rotation_deg &&
+         e.translation_mm < options.same_pose_translation_fraction * cad_extent_mm;
 }
 
 std::vector<Eigen::Matrix3d> ProperAxisPermutations() {
@@ -258,7 +269,7 @@ CoarseAlignmentResult RunCoarseAlignment(const CoarseAlignmentOptions& options,
     const RigidTransform& other = result.candidates[k].cad_from_scan;
     const RigidTransform cad_from_cad = other * top.Inverse();
     const PoseError e = ComparePoses(top, other, cad_c);
-    if (e.rotation_deg < 2.0 && e.translation_mm < 1e-2 * extent) continue;  // the same pose
+    if (IsSamePose(options, e, extent)) continue;
     if (IsSymmetry(surface, cad, cad_from_cad, tolerance)) continue;      // equivalent pose
     result.ambiguous = true;
     std::ostringstream m;

@@ -34,6 +34,12 @@ struct CoarseAlignmentOptions {
   // A candidate whose score is within this factor of the best, whose pose is not equivalent
   // under a symmetry of the CAD, makes the result ambiguous.
   double ambiguity_score_ratio = 1.5;
+  // Two poses closer than this rotation (degrees) and this fraction of the CAD's bounding-box
+  // diagonal (translation at the part's centre) are the same pose: the candidates' quick
+  // refinement leaves equivalent starts that far apart, and a real alternative (a turn onto
+  // a symmetry, a boss misfitted) is tens of degrees or a feature's size away.
+  double same_pose_rotation_deg = 2.0;
+  double same_pose_translation_fraction = 0.01;
   bool Check(std::string* error) const;
 };
 
@@ -50,6 +56,10 @@ struct CoarseAlignmentResult {
   std::string ambiguity;   // which, for the message
   bool cancelled = false;
 };
+
+// Whether two poses e apart (ComparePoses) count as the same under options' same_pose_*
+// limits, on a CAD whose bounding-box diagonal is cad_extent_mm.
+bool IsSamePose(const CoarseAlignmentOptions& options, const PoseError& e, double cad_extent_mm);
 
 // The 24 rotation matrices with entries in {-1, 0, 1} (signed permutations with det +1).
 std::vector<Eigen::Matrix3d> ProperAxisPermutations();

@@ -86,8 +86,12 @@ bool InlierRefinementOptions::Check(std::string* error) const {
   if (!(inlier_factor > 0.0) || !std::isfinite(inlier_factor)) return fail("inlier_factor", inlier_factor, "> 0");
   if (max_passes < 1) return fail("max_passes", max_passes, ">= 1");
   if (max_rounds_per_pass < 1) return fail("max_rounds_per_pass", max_rounds_per_pass, ">= 1");
-  if (!(coarse_settle_fraction > 0.0)) return fail("coarse_settle_fraction", coarse_settle_fraction, "> 0");
-  if (!(fine_settle_fraction > 0.0)) return fail("fine_settle_fraction", fine_settle_fraction, "> 0");
+  if (!(coarse_settle_fraction > 0.0) || !std::isfinite(coarse_settle_fraction)) {
+    return fail("coarse_settle_fraction", coarse_settle_fraction, "finite and > 0");
+  }
+  if (!(fine_settle_fraction > 0.0) || !std::isfinite(fine_settle_fraction)) {
+    return fail("fine_settle_fraction", fine_settle_fraction, "finite and > 0");
+  }
   return true;
 }
 

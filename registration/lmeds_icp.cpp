@@ -38,7 +38,12 @@ bool LmedsOptions::Check(std::string* error) const {
     *error = "LmedsOptions::inlier_factor = " + Num(inlier_factor) + ", must be > 0";
     return false;
   }
-  return icp.Check(error);
+  std::string icp_error;
+  if (!icp.Check(&icp_error)) {
+    *error = "LmedsOptions::icp: " + icp_error;
+    return false;
+  }
+  return true;
 }
 
 double QuantileSquaredDistance(const SurfaceModel& surface, const std::vector<Eigen::Vector3d>& points,

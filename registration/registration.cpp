@@ -27,6 +27,18 @@
 namespace cadinspect {
 namespace {
 
+// Floor of every inlier threshold, mm: a zero scale (a noise-free synthetic scan fitted
+// exactly) must not reject every point.
+constexpr double kMinThresholdMm = 1e-9;
+// Fewest pairs a rigid fit is attempted on: 6 degrees of freedom plus one, so that it is
+// overdetermined.
+constexpr size_t kMinFitPairs = 7;
+// Points per block of the final figures' deterministic reductions: fixed blocks and a fixed
+// reduction order make the sums, and so the files, independent of the thread count.
+constexpr size_t kReductionBlock = 16384;
+
+using Termination = RegistrationSummary::Termination;
+
 std::string Mm(double v) {
   char b[64];
   std::snprintf(b, sizeof b, v >= 100.0 ? "%.0f" : "%.3g", v);
@@ -80,15 +92,8 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
                      const std::vector<Eigen::Vector3d>& refine, const RigidTransform& start, Rng* rng,
                      Progress* progress) {
   Attempt a;
-  LmedsOptions lo;
-  lo.sample_size = o.sample_size;
-  lo.num_trials = o.num_trials;
-  lo.icp.max_iterations = o.max_icp_iterations;
-  lo.icp.convergence_tolerance = o.convergence_tolerance;
-  lo.score_quantile = o.score_quantile;
-  lo.inlier_factor = o.inlier_factor;
   const auto lmeds_start = std::chrono::steady_clock::now();
-  const LmedsResult lmeds = RunLmedsIcp(lo, coarse, points, score, start, rng, progress);
+  const LmedsResult lmeds = RunLmedsIcp(o.lmeds, coarse, points, score, start, rng, progress);
   a.lmeds_seconds = SecondsSince(lmeds_start);
   const auto refine_start = std::chrono::steady_clock::now();
   a.pose = lmeds.cad_from_scan;
@@ -99,29 +104,24 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
   // Paper §4.1: s from the LMedS median over the whole (scoring) set.
   double s = RobustScale(lmeds.score_mm2, score.size());
   // Paper §4 step 3: least-squares (Horn, point-to-point) ICP on the inliers, on a subset:
-  // up to 5000 random inliers, taken from the scoring set (itself a random subset).
+  // up to inlier_icp_max_points random inliers, taken from the scoring set (itself a random
+  // subset).
   {
-    const double threshold = std::max(o.inlier_factor * s, 1e-9);
+    const double threshold = std::max(o.lmeds.inlier_factor * s, kMinThresholdMm);
     const std::vector<double> d = Distances(coarse, score, a.pose, threshold);
     std::vector<Eigen::Vector3d> p2p;
     for (size_t i = 0; i < score.size(); ++i) {
       if (d[i] <= threshold) p2p.push_back(score[i]);
     }
-    if (p2p.size() >= 7) {
-      if (p2p.size() > 5000) p2p = Gather(p2p, SampleIndices(p2p.size(), 5000, rng));
-      IcpOptions icp;
-      icp.max_iterations = o.max_icp_iterations;
-      icp.convergence_tolerance = o.convergence_tolerance;
-      a.pose = RunIcp(icp, IcpMetric::kPointToPoint, coarse, p2p, a.pose).cad_from_scan;
+    if (p2p.size() >= kMinFitPairs) {
+      const size_t most = static_cast<size_t>(o.inlier_icp_max_points);
+      if (p2p.size() > most) p2p = Gather(p2p, SampleIndices(p2p.size(), most, rng));
+      a.pose = RunIcp(o.inlier_icp, IcpMetric::kPointToPoint, coarse, p2p, a.pose).cad_from_scan;
     }
   }
   // Then rounds of (select inliers, one point-to-plane step on them) on the tessellation and
   // the exact surface (registration/inlier_refinement.h).
-  InlierRefinementOptions ro;
-  ro.inlier_factor = o.inlier_factor;
-  ro.max_passes = o.refinement_rounds;
-  ro.max_rounds_per_pass = o.refinement_rounds;
-  InlierRefinementResult refined = RefineOnInliers(ro, coarse, fine, refine, a.pose, s, progress);
+  InlierRefinementResult refined = RefineOnInliers(o.refinement, coarse, fine, refine, a.pose, s, progress);
   a.cancelled = refined.cancelled;
   if (a.cancelled) return a;
   a.pose = refined.cad_from_scan;
@@ -187,15 +187,15 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
   s->lmeds_trials += a.lmeds_trials;
   s->iterations = a.iterations;
   s->robust_scale_mm = a.scale_mm;
-  s->termination = a.converged ? RegistrationTermination::kConverged : RegistrationTermination::kIterationLimit;
-  const double threshold = o.inlier_factor * a.scale_mm;
+  s->termination = a.converged ? Termination::kConverged : Termination::kIterationLimit;
+  const double threshold = o.refinement.inlier_factor * a.scale_mm;
   std::vector<SurfacePoint> rest;
   const std::vector<const SurfacePoint*> hits = HitsOfAll(fine, points, refine_index, a, threshold, &rest);
   s->inlier_mask.assign(s->num_points, 0);
   // Distances of the inliers, +inf for the others (which sort after every inlier).
   std::vector<double> d(points.size());
   // Fixed blocks and a fixed reduction order: the figures do not depend on the thread count.
-  const tbb::blocked_range<size_t> all(0, points.size(), 16384);
+  const tbb::blocked_range<size_t> all(0, points.size(), kReductionBlock);
   const InlierSums sums = tbb::parallel_deterministic_reduce(
       all, InlierSums(),
       [&](const tbb::blocked_range<size_t>& range, InlierSums acc) {
@@ -225,8 +225,9 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
     std::nth_element(d.begin(), mid, d.end());
     s->median_residual_mm = *mid;
   }
-  s->outlier_free_sample_probability = OutlierFreeSampleProbability(s->inlier_fraction, o.sample_size);
-  s->outlier_free_trial_probability = OutlierFreeTrialProbability(s->inlier_fraction, o.sample_size, s->lmeds_trials);
+  s->outlier_free_sample_probability = OutlierFreeSampleProbability(s->inlier_fraction, o.lmeds.sample_size);
+  s->outlier_free_trial_probability =
+      OutlierFreeTrialProbability(s->inlier_fraction, o.lmeds.sample_size, s->lmeds_trials);
   // Covariance of the estimate from the pairs the final fit used (the refinement subset).
   // Weights 1/stride make J^T J that of the refinement set's points while taking the residual
   // variance from all inliers.
@@ -260,8 +261,9 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
   const double rho2 = cs.rho2;
   const size_t used = cs.used;
   system.sum_wr2 *= stride;
+  const RegistrationReliabilityOptions& gate = o.reliability;
   const PoseCovariance cov = ComputePoseCovariance(system, used ? std::sqrt(rho2 / used) : 0.0,
-                                                   o.min_relative_eigenvalue);
+                                                   gate.min_relative_eigenvalue);
   s->covariance = cov.covariance;
   s->covariance_centre_in_cad = centre;
   s->rotation_sigma_deg = cov.rotation_sigma_deg;
@@ -269,25 +271,25 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
   s->relative_eigenvalues = cov.relative_eigenvalues;
   s->flags.clear();
   std::ostringstream why;
-  if (s->inlier_fraction < o.min_inlier_fraction || s->num_inliers < static_cast<size_t>(o.min_inliers)) {
+  if (s->inlier_fraction < gate.min_inlier_fraction || s->num_inliers < static_cast<size_t>(gate.min_inliers)) {
     s->flags.push_back(RegistrationFlag::kTooFewInliers);
     why << "only " << s->num_inliers << " inliers (" << Mm(100.0 * s->inlier_fraction) << " %); ";
   }
-  if (!(s->rms_residual_mm <= o.max_rms_residual_mm)) {
+  if (!(s->rms_residual_mm <= gate.max_rms_residual_mm)) {
     s->flags.push_back(RegistrationFlag::kResidualTooHigh);
-    why << "inlier RMS " << Mm(s->rms_residual_mm) << " mm > " << Mm(o.max_rms_residual_mm) << " mm; ";
+    why << "inlier RMS " << Mm(s->rms_residual_mm) << " mm > " << Mm(gate.max_rms_residual_mm) << " mm; ";
   }
   if (cov.unobservable_dof > 0) {
     s->flags.push_back(RegistrationFlag::kUnobservableDof);
     why << cov.unobservable_dof << " degree(s) of freedom unobservable from this scan; ";
-  } else if (!(s->rotation_sigma_deg <= o.max_rotation_sigma_deg) ||
-             !(s->translation_sigma_mm <= o.max_translation_sigma_mm)) {
+  } else if (!(s->rotation_sigma_deg <= gate.max_rotation_sigma_deg) ||
+             !(s->translation_sigma_mm <= gate.max_translation_sigma_mm)) {
     s->flags.push_back(RegistrationFlag::kUncertainPose);
     why << "1-sigma " << s->rotation_sigma_deg << " deg / " << s->translation_sigma_mm << " mm; ";
   }
   if (!a.converged) {
     s->flags.push_back(RegistrationFlag::kNotConverged);
-    why << "final ICP hit the iteration cap; ";
+    why << "final refinement hit its pass cap; ";
   }
   std::ostringstream m;
   m << "registered " << points.size() << " points: " << Mm(100.0 * s->inlier_fraction) << " % inliers, RMS "
@@ -312,7 +314,7 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
                                     Progress* progress, const RigidTransform& initial_cad_from_scan) {
   const auto start_time = std::chrono::steady_clock::now();
   RegistrationSummary summary;
-  auto done = [&](RegistrationTermination t, const std::string& message) {
+  auto done = [&](Termination t, const std::string& message) {
     summary.termination = t;
     summary.message = message;
     summary.seconds = SecondsSince(start_time);
@@ -322,7 +324,7 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
   summary.num_points = scan.size();
   summary.inlier_mask.assign(scan.size(), 0);
   std::string error;
-  if (!options.Check(&error)) return done(RegistrationTermination::kBadInput, error);
+  if (!options.Check(&error)) return done(Termination::kBadInput, error);
   try {
     const SurfaceModel& fine = fine_or_null ? *fine_or_null : coarse;
     summary.exact_surface = fine_or_null != nullptr && fine_or_null != &coarse;
@@ -340,23 +342,23 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
     }
     summary.num_finite_points = points.size();
     summary.cad_extent_mm = coarse.BoundingBox().diagonal().norm();
-    if (scan.size() == 0) return done(RegistrationTermination::kBadInput, "the scan is empty");
+    if (scan.size() == 0) return done(Termination::kBadInput, "the scan is empty");
     if (points.empty()) {
-      return done(RegistrationTermination::kBadInput,
+      return done(Termination::kBadInput,
                   "the scan has no finite point (all " + std::to_string(scan.size()) + " are NaN/Inf)");
     }
-    const size_t needed = std::max<size_t>({static_cast<size_t>(options.sample_size),
-                                            static_cast<size_t>(options.min_inliers), 7});
+    const size_t needed = std::max<size_t>({static_cast<size_t>(options.lmeds.sample_size),
+                                            static_cast<size_t>(options.reliability.min_inliers), kMinFitPairs});
     if (points.size() < needed) {
-      return done(RegistrationTermination::kBadInput,
+      return done(Termination::kBadInput,
                   "the scan has " + std::to_string(points.size()) + " finite points, fewer than the " +
                       std::to_string(needed) + " needed (sample_size N_S / min_inliers)");
     }
     summary.scan_extent_mm = box.diagonal().norm();
     const double ratio = summary.scan_extent_mm / summary.cad_extent_mm;
-    if (!(summary.cad_extent_mm > 0.0)) return done(RegistrationTermination::kBadInput, "the CAD model is empty");
+    if (!(summary.cad_extent_mm > 0.0)) return done(Termination::kBadInput, "the CAD model is empty");
     if (!(ratio <= options.max_extent_ratio && ratio * options.max_extent_ratio >= 1.0)) {
-      return done(RegistrationTermination::kBadInput, "scan extent " + Mm(summary.scan_extent_mm) +
+      return done(Termination::kBadInput, "scan extent " + Mm(summary.scan_extent_mm) +
                                                            " mm vs CAD " + Mm(summary.cad_extent_mm) +
                                                            " mm: check --units");
     }
@@ -379,7 +381,7 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
       const Attempt a = RegisterFrom(options, coarse, fine, points, score, refine, from, &rng, progress);
       if (a.cancelled) return false;
       if (!std::isfinite(a.lmeds_score_mm2) || !std::isfinite(a.scale_mm)) {
-        out->termination = RegistrationTermination::kFailed;
+        out->termination = Termination::kFailed;
         out->message = "no pose brings the scan near the CAD";
         return true;
       }
@@ -395,26 +397,23 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
     // block turned so that only its boss misfits), so kAuto always asks the coarse stage too,
     // with the first result as one candidate; the attempt explaining more points wins.
     if (options.coarse_alignment != CoarseAlignmentMode::kNever && !cancelled) {
-      CoarseAlignmentOptions co;
-      co.sample_size = options.coarse_sample_size;
-      const RigidTransform seed_pose = summary.has_pose() ? summary.cad_from_scan : initial_cad_from_scan;
+      const RigidTransform seed_pose = summary.ok() ? summary.cad_from_scan : initial_cad_from_scan;
       const auto coarse_start = std::chrono::steady_clock::now();
       const CoarseAlignmentResult c =
-          RunCoarseAlignment(co, coarse, points, seed_pose, options.seed + 1, progress);
+          RunCoarseAlignment(options.coarse, coarse, points, seed_pose, options.seed + 1, progress);
       summary.coarse_seconds = SecondsSince(coarse_start);
       cancelled = c.cancelled;
       if (!cancelled && !c.candidates.empty()) {
         const RigidTransform& best = c.candidates.front().cad_from_scan;
         const PoseError e = ComparePoses(seed_pose, best, box.center());
-        const bool same = summary.has_pose() && e.rotation_deg < 2.0 &&
-                          e.translation_mm < 0.01 * summary.cad_extent_mm;
+        const bool same = summary.ok() && IsSamePose(options.coarse, e, summary.cad_extent_mm);
         RegistrationSummary global = summary;
         if (!same) cancelled = !attempt(best, &global);
         global.coarse_alignment_run = true;
         global.coarse_candidates = c.num_starts;
-        if (!cancelled && (same || !summary.has_pose() || Better(global, summary))) {
+        if (!cancelled && (same || !summary.ok() || Better(global, summary))) {
           summary = std::move(global);
-          if (summary.has_pose() && c.ambiguous) {
+          if (summary.ok() && c.ambiguous) {
             summary.flags.push_back(RegistrationFlag::kAmbiguousPose);
             summary.message += (summary.flags.size() == 1 ? "; unreliable: " : "; ") +
                                std::string("ambiguous pose: ") + c.ambiguity;
@@ -429,11 +428,11 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
         }
       }
     }
-    if (cancelled) return done(RegistrationTermination::kCancelled, "cancelled");
+    if (cancelled) return done(Termination::kCancelled, "cancelled");
     if (progress) progress->Update("registration", 1.0);
     return done(summary.termination, summary.message);
   } catch (const std::exception& e) {
-    return done(RegistrationTermination::kFailed, std::string("internal error: ") + e.what());
+    return done(Termination::kFailed, std::string("internal error: ") + e.what());
   }
 }
 

@@ -10,6 +10,10 @@
 
 #include "common/progress.h"
 #include "common/rigid_transform.h"
+#include "registration/coarse_alignment.h"
+#include "registration/icp.h"
+#include "registration/inlier_refinement.h"
+#include "registration/lmeds_icp.h"
 
 namespace cadinspect {
 
@@ -29,45 +33,8 @@ enum class CoarseAlignmentMode {
 const char* ToString(CoarseAlignmentMode mode);  // "auto", "always", "never"
 bool FromString(const std::string& text, CoarseAlignmentMode* mode);
 
-struct RegistrationOptions {
-  // --- LMedS stage (paper §4.1) ---
-  // N_S: points per random subsample on which one ICP runs. Small enough that some subsamples
-  // hold few outliers, large enough to constrain all 6 DOF of a free-form part.
-  int sample_size = 60;
-  // N_T: number of random subsamples (ICP runs) of the LMedS stage.
-  int num_trials = 16;
-  // tau: ICP convergence tolerance, dimensionless: stop when d_{k-1} - d_k < tau * sigma^2,
-  // d_k the mean squared closest-point distance (mm^2), sigma = sqrt(trace(cov)) of the
-  // sample (mm) (paper §4.2, with sigma squared so that the rule is unit-consistent).
-  double convergence_tolerance = 1e-9;
-  // Iteration cap of every ICP run (subsample and final).
-  int max_icp_iterations = 60;
-  // Points of the fixed random subset on which every candidate's median squared distance is
-  // evaluated (0: the whole scan). 20 000 points give the median distance to about 1 % (1 sigma).
-  int score_subset_size = 20000;
-  // Order statistic used as the LMedS score: 0.5 is the paper's median.
-  double score_quantile = 0.5;
-  // Inliers: distance <= inlier_factor * s, s = 1.4826 (1 + 5 / (n - 6)) sqrt(median r^2).
-  double inlier_factor = 2.5;
-  // After the LMedS stage, rounds of (inlier selection, one point-to-plane step on the
-  // inliers) on the tessellation and again on the exact surface (inlier_refinement.h): at most
-  // this many closest-point passes per surface, and this many rounds on the linearised
-  // distances after each pass; every round recomputes s from the inliers' residuals, and a
-  // surface is done once the rounds after a pass move the part by less than a fraction of s.
-  int refinement_rounds = 20;
-  // Points of the inlier set used by the point-to-point and point-to-plane iterations
-  // (0: all). The covariance, inlier mask and residuals always use every point.
-  int max_refinement_points = 200000;
-  // Refine the final pose against the exact NURBS (CadProjector) when one is given; the
-  // tessellation's chord error (~0.005 mm) would otherwise bias the pose.
-  bool use_exact_surface = true;
-
-  // --- coarse alignment (any initial pose) ---
-  CoarseAlignmentMode coarse_alignment = CoarseAlignmentMode::kAuto;
-  // Points of the subsample each coarse candidate is refined on (trimmed ICP).
-  int coarse_sample_size = 800;
-
-  // --- reliability ---
+// When a found pose is trusted: any gate failed adds its RegistrationFlag.
+struct RegistrationReliabilityOptions {
   // Fewer inliers than this fraction of the finite scan points flags kTooFewInliers.
   double min_inlier_fraction = 0.3;
   // Fewer inliers than this flags kTooFewInliers.
@@ -77,44 +44,78 @@ struct RegistrationOptions {
   // An eigenvalue of the normalised point-to-plane normal matrix below this fraction of the
   // largest flags kUnobservableDof (a plane-only or cylinder-only scan).
   double min_relative_eigenvalue = 1e-3;
-  // 1-sigma rotation / translation uncertainty above these flags kUncertainPose.
+  // 1-sigma rotation uncertainty above this flags kUncertainPose, degrees.
   double max_rotation_sigma_deg = 0.01;
+  // 1-sigma translation uncertainty above this flags kUncertainPose, mm.
   double max_translation_sigma_mm = 0.01;
+  bool Check(std::string* error) const;
+};
+
+// Each stage's own options, in the order the stages run (paper §4).
+struct RegistrationOptions {
+  // --- LMedS stage (paper §4.1) ---
+  // N_S, N_T, the subsample ICP, the score quantile and the inlier factor on its scale s.
+  LmedsOptions lmeds;
+  // Points of the fixed random subset on which every candidate's median squared distance is
+  // evaluated (0: the whole scan). 20 000 points give the median distance to about 1 % (1 sigma).
+  int score_subset_size = 20000;
+
+  // --- least squares on the inliers (paper §4 step 3) ---
+  // Point-to-point (Horn) ICP on the scoring set's inliers of the LMedS pose (distance <=
+  // lmeds.inlier_factor * s).
+  IcpOptions inlier_icp;
+  // At most this many random inliers enter that ICP: it only needs to bring the pose within
+  // the refinement's reach, which the point-to-plane rounds then take to the noise level.
+  int inlier_icp_max_points = 5000;
+  // Rounds of (inlier selection, one point-to-plane step) on the tessellation and again on the
+  // exact surface (inlier_refinement.h); the final inliers are the points within
+  // refinement.inlier_factor * s of its last scale s.
+  InlierRefinementOptions refinement;
+  // Points of the scan used by the point-to-point and point-to-plane iterations (0: all). The
+  // covariance, inlier mask and residuals always use every point.
+  int max_refinement_points = 200000;
+  // Refine the final pose against the exact NURBS (CadProjector) when one is given; the
+  // tessellation's chord error (~0.005 mm) would otherwise bias the pose.
+  bool use_exact_surface = true;
+
+  // --- coarse alignment (any initial pose) ---
+  CoarseAlignmentMode coarse_alignment = CoarseAlignmentMode::kAuto;
+  CoarseAlignmentOptions coarse;
+
+  // --- reliability ---
+  RegistrationReliabilityOptions reliability;
   // Scan bounding-box diagonal more than this factor larger or smaller than the CAD's is bad
   // input (wrong --units).
   double max_extent_ratio = 20.0;
 
-  // Seed of every random choice (subsamples, score subset).
+  // Seed of every random choice (subsamples, score subset; the coarse stage uses seed + 1).
   uint64_t seed = 1;
 
   bool Check(std::string* error) const;
 };
 
-enum class RegistrationTermination {
-  kNotRun,
-  kConverged,      // final ICP met the paper's stopping rule
-  kIterationLimit, // final ICP hit max_icp_iterations (pose still usable; see flags)
-  kBadInput,       // empty / tiny / non-finite scan, wrong units, bad options: no pose
-  kFailed,         // no candidate produced a pose (e.g. no scan point near the CAD)
-  kCancelled,
-};
-const char* ToString(RegistrationTermination t);  // "not_run", "converged", ...
-bool FromString(const std::string& text, RegistrationTermination* t);
-
 // Why a pose must not be trusted; any flag makes the inspection verdict INCONCLUSIVE.
 enum class RegistrationFlag {
-  kTooFewInliers,    // inlier fraction or count below the options' minimum
-  kResidualTooHigh,  // inlier RMS above max_rms_residual_mm
+  kTooFewInliers,    // inlier fraction or count below the reliability options' minimum
+  kResidualTooHigh,  // inlier RMS above reliability.max_rms_residual_mm
   kUnobservableDof,  // near-zero eigenvalue of the point-to-plane normal matrix
-  kUncertainPose,    // 1-sigma rotation or translation uncertainty above the options' limits
-  kNotConverged,     // final ICP hit the iteration cap
+  kUncertainPose,    // 1-sigma rotation or translation uncertainty above the reliability limits
+  kNotConverged,     // the final refinement hit its pass cap
   kAmbiguousPose,    // coarse alignment: a clearly different pose scores as well
 };
 const char* ToString(RegistrationFlag flag);  // "too_few_inliers", "residual_too_high", ...
 bool FromString(const std::string& text, RegistrationFlag* flag);
 
 struct RegistrationSummary {
-  RegistrationTermination termination = RegistrationTermination::kNotRun;
+  enum class Termination {
+    kNotRun,
+    kConverged,       // the final refinement settled
+    kIterationLimit,  // the final refinement hit its pass cap (pose still usable; see flags)
+    kBadInput,        // empty / tiny / non-finite scan, wrong units, bad options: no pose
+    kFailed,          // no candidate produced a pose (e.g. no scan point near the CAD)
+    kCancelled,
+  };
+  Termination termination = Termination::kNotRun;
   std::string message;
 
   // p_in_cad = cad_from_scan * p_in_scan (identity unless a pose was found).
@@ -165,18 +166,18 @@ struct RegistrationSummary {
   double coarse_seconds = 0.0;   // coarse alignment candidates
   double finish_seconds = 0.0;   // residuals of every point, inlier mask, covariance
 
+  // A pose was found (converged or at the iteration limit); reliable() says whether to trust it.
+  bool ok() const { return termination == Termination::kConverged || termination == Termination::kIterationLimit; }
   // A pose was found, and nothing flagged it.
   bool reliable() const;
-  bool has_pose() const {
-    return termination == RegistrationTermination::kConverged ||
-           termination == RegistrationTermination::kIterationLimit;
-  }
   bool HasFlag(RegistrationFlag flag) const;
   // One line: termination, inliers, residual, uncertainty, flags.
   std::string BriefReport() const;
   // Every figure, one per line.
   std::string FullReport() const;
 };
+const char* ToString(RegistrationSummary::Termination t);  // "not_run", "converged", ...
+bool FromString(const std::string& text, RegistrationSummary::Termination* t);
 
 // Registers the scan to the CAD. Correspondences come from the tessellation (index); the final
 // refinement uses the exact NURBS through projector when it is non-null and

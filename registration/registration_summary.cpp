@@ -36,34 +36,20 @@ std::string Num(double v, int precision = 4) {
 
 const char* ToString(CoarseAlignmentMode mode) { return kModeNames[static_cast<int>(mode)]; }
 bool FromString(const std::string& text, CoarseAlignmentMode* mode) { return Lookup(kModeNames, text, mode); }
-const char* ToString(RegistrationTermination t) { return kTerminationNames[static_cast<int>(t)]; }
-bool FromString(const std::string& text, RegistrationTermination* t) { return Lookup(kTerminationNames, text, t); }
+const char* ToString(RegistrationSummary::Termination t) { return kTerminationNames[static_cast<int>(t)]; }
+bool FromString(const std::string& text, RegistrationSummary::Termination* t) {
+  return Lookup(kTerminationNames, text, t);
+}
 const char* ToString(RegistrationFlag flag) { return kFlagNames[static_cast<int>(flag)]; }
 bool FromString(const std::string& text, RegistrationFlag* flag) { return Lookup(kFlagNames, text, flag); }
 
-bool RegistrationOptions::Check(std::string* error) const {
-  std::ostringstream m;
+bool RegistrationReliabilityOptions::Check(std::string* error) const {
   auto fail = [&](const char* field, double value, const char* rule) {
-    m << "RegistrationOptions::" << field << " = " << value << ", must be " << rule;
+    std::ostringstream m;
+    m << "RegistrationReliabilityOptions::" << field << " = " << value << ", must be " << rule;
     *error = m.str();
     return false;
   };
-  if (sample_size < 6) return fail("sample_size", sample_size, ">= 6");
-  if (num_trials < 1) return fail("num_trials", num_trials, ">= 1");
-  if (!(convergence_tolerance >= 0.0) || !std::isfinite(convergence_tolerance)) {
-    return fail("convergence_tolerance", convergence_tolerance, "finite and >= 0");
-  }
-  if (max_icp_iterations < 1) return fail("max_icp_iterations", max_icp_iterations, ">= 1");
-  if (score_subset_size != 0 && score_subset_size < 100) {
-    return fail("score_subset_size", score_subset_size, "0 (all) or >= 100");
-  }
-  if (!(score_quantile > 0.0 && score_quantile < 1.0)) return fail("score_quantile", score_quantile, "in (0, 1)");
-  if (!(inlier_factor > 0.0) || !std::isfinite(inlier_factor)) return fail("inlier_factor", inlier_factor, "> 0");
-  if (refinement_rounds < 1) return fail("refinement_rounds", refinement_rounds, ">= 1");
-  if (max_refinement_points != 0 && max_refinement_points < 100) {
-    return fail("max_refinement_points", max_refinement_points, "0 (all) or >= 100");
-  }
-  if (coarse_sample_size < 6) return fail("coarse_sample_size", coarse_sample_size, ">= 6");
   if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) {
     return fail("min_inlier_fraction", min_inlier_fraction, "in [0, 1]");
   }
@@ -74,11 +60,41 @@ bool RegistrationOptions::Check(std::string* error) const {
   }
   if (!(max_rotation_sigma_deg > 0.0)) return fail("max_rotation_sigma_deg", max_rotation_sigma_deg, "> 0");
   if (!(max_translation_sigma_mm > 0.0)) return fail("max_translation_sigma_mm", max_translation_sigma_mm, "> 0");
-  if (!(max_extent_ratio > 1.0)) return fail("max_extent_ratio", max_extent_ratio, "> 1");
   return true;
 }
 
-bool RegistrationSummary::reliable() const { return has_pose() && flags.empty(); }
+bool RegistrationOptions::Check(std::string* error) const {
+  auto fail = [&](const char* field, double value, const char* rule) {
+    std::ostringstream m;
+    m << "RegistrationOptions::" << field << " = " << value << ", must be " << rule;
+    *error = m.str();
+    return false;
+  };
+  // A nested stage's message, prefixed with the member that holds it.
+  auto nested = [&](const char* member, bool valid, const std::string& message) {
+    if (!valid) *error = std::string("RegistrationOptions::") + member + ": " + message;
+    return valid;
+  };
+  std::string e;
+  if (!nested("lmeds", lmeds.Check(&e), e)) return false;
+  if (score_subset_size != 0 && score_subset_size < 100) {
+    return fail("score_subset_size", score_subset_size, "0 (all) or >= 100");
+  }
+  if (!nested("inlier_icp", inlier_icp.Check(&e), e)) return false;
+  if (inlier_icp_max_points < 7) return fail("inlier_icp_max_points", inlier_icp_max_points, ">= 7");
+  if (!nested("refinement", refinement.Check(&e), e)) return false;
+  if (max_refinement_points != 0 && max_refinement_points < 100) {
+    return fail("max_refinement_points", max_refinement_points, "0 (all) or >= 100");
+  }
+  if (!nested("coarse", coarse.Check(&e), e)) return false;
+  if (!nested("reliability", reliability.Check(&e), e)) return false;
+  if (!(max_extent_ratio > 1.0) || !std::isfinite(max_extent_ratio)) {
+    return fail("max_extent_ratio", max_extent_ratio, "finite and > 1");
+  }
+  return true;
+}
+
+bool RegistrationSummary::reliable() const { return ok() && flags.empty(); }
 
 bool RegistrationSummary::HasFlag(RegistrationFlag flag) const {
   return std::find(flags.begin(), flags.end(), flag) != flags.end();
@@ -87,7 +103,7 @@ bool RegistrationSummary::HasFlag(RegistrationFlag flag) const {
 std::string RegistrationSummary::BriefReport() const {
   std::ostringstream out;
   out << "registration: " << ToString(termination);
-  if (has_pose()) {
+  if (ok()) {
     out << ", " << (reliable() ? "reliable" : "UNRELIABLE") << ", inliers " << num_inliers << "/"
         << num_finite_points << " (" << Num(100.0 * inlier_fraction, 3) << " %), residual median "
         << Num(median_residual_mm) << " mm RMS " << Num(rms_residual_mm) << " mm, 1-sigma "

@@ -28,7 +28,7 @@ FaceResult GoodFace(int id) {
 
 RegistrationSummary ReliableRegistration() {
   RegistrationSummary r;
-  r.termination = RegistrationTermination::kConverged;
+  r.termination = RegistrationSummary::Termination::kConverged;
   return r;
 }
 

@@ -67,7 +67,7 @@ TEST(Registration, SymmetricPartConvergesToAnEquivalentPose) {
     }
     // Equivalent poses must not be called ambiguous.
     EXPECT_FALSE(s.HasFlag(RegistrationFlag::kAmbiguousPose)) << s.message;
-    converged += s.has_pose() && best < 0.02;
+    converged += s.ok() && best < 0.02;
   }
   EXPECT_GE(converged, 5);
 }

@@ -11,7 +11,7 @@ namespace {
 
 RegistrationSummary Example() {
   RegistrationSummary s;
-  s.termination = RegistrationTermination::kConverged;
+  s.termination = RegistrationSummary::Termination::kConverged;
   s.cad_from_scan = RigidTransform::FromTranslationEulerDeg({10, -20, 30}, {5, 10, 15});
   s.inlier_fraction = 0.75;
   s.median_residual_mm = 0.017;

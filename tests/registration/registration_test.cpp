@@ -28,10 +28,36 @@ TEST(RegistrationOptions, DefaultOptionsAreValid) {
 
 TEST(RegistrationOptions, CheckNamesTheField) {
   RegistrationOptions o;
-  o.min_inlier_fraction = 1.2;
+  o.reliability.min_inlier_fraction = 1.2;
   std::string error;
   EXPECT_FALSE(o.Check(&error));
-  EXPECT_EQ(error, "RegistrationOptions::min_inlier_fraction = 1.2, must be in [0, 1]");
+  EXPECT_EQ(error,
+            "RegistrationOptions::reliability: RegistrationReliabilityOptions::min_inlier_fraction = 1.2, "
+            "must be in [0, 1]");
+}
+
+TEST(RegistrationOptions, CheckReachesEveryStage) {
+  std::string error;
+  RegistrationOptions lmeds;
+  lmeds.lmeds.icp.max_iterations = 0;
+  EXPECT_FALSE(lmeds.Check(&error));
+  EXPECT_EQ(error, "RegistrationOptions::lmeds: LmedsOptions::icp: IcpOptions::max_iterations = 0, must be >= 1");
+  RegistrationOptions inlier_icp;
+  inlier_icp.inlier_icp.convergence_tolerance = -1.0;
+  EXPECT_FALSE(inlier_icp.Check(&error));
+  EXPECT_EQ(error.rfind("RegistrationOptions::inlier_icp: IcpOptions::convergence_tolerance", 0), 0u) << error;
+  RegistrationOptions refinement;
+  refinement.refinement.max_passes = 0;
+  EXPECT_FALSE(refinement.Check(&error));
+  EXPECT_EQ(error, "RegistrationOptions::refinement: InlierRefinementOptions::max_passes = 0, must be >= 1");
+  RegistrationOptions coarse;
+  coarse.coarse.sample_size = 3;
+  EXPECT_FALSE(coarse.Check(&error));
+  EXPECT_EQ(error, "RegistrationOptions::coarse: CoarseAlignmentOptions::sample_size = 3, must be >= 6");
+  RegistrationOptions extent;
+  extent.max_extent_ratio = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(extent.Check(&error));
+  EXPECT_EQ(error, "RegistrationOptions::max_extent_ratio = inf, must be finite and > 1");
 }
 
 TEST(RegistrationEnums, RoundTrip) {
@@ -40,9 +66,10 @@ TEST(RegistrationEnums, RoundTrip) {
     ASSERT_TRUE(FromString(ToString(static_cast<RegistrationFlag>(i)), &f));
     EXPECT_EQ(static_cast<int>(f), i);
   }
-  for (int i = 0; i <= static_cast<int>(RegistrationTermination::kCancelled); ++i) {
-    RegistrationTermination t;
-    ASSERT_TRUE(FromString(ToString(static_cast<RegistrationTermination>(i)), &t));
+  using Termination = RegistrationSummary::Termination;
+  for (int i = 0; i <= static_cast<int>(Termination::kCancelled); ++i) {
+    Termination t;
+    ASSERT_TRUE(FromString(ToString(static_cast<Termination>(i)), &t));
     EXPECT_EQ(static_cast<int>(t), i);
   }
   CoarseAlignmentMode m;
@@ -69,7 +96,7 @@ TEST_P(NearStart, RecoversPoseWithClutter) {
   RegistrationOptions options;
   options.coarse_alignment = CoarseAlignmentMode::kNever;
   const RegistrationSummary s = RunRegistration(options, part, nullptr, scan, nullptr, start);
-  ASSERT_TRUE(s.has_pose()) << s.message;
+  ASSERT_TRUE(s.ok()) << s.message;
   EXPECT_TRUE(s.reliable()) << s.FullReport();
   const PoseError e = ErrorOf(s, spec.scan_from_cad);
   EXPECT_LE(e.rotation_deg, 0.0005) << s.FullReport();
@@ -95,7 +122,7 @@ TEST(Registration, FlagsUnobservableDegreesOfFreedom) {
     RegistrationOptions options;
     options.coarse_alignment = CoarseAlignmentMode::kNever;
     const RegistrationSummary s = RunRegistration(options, part, nullptr, scan);
-    ASSERT_TRUE(s.has_pose()) << s.message;
+    ASSERT_TRUE(s.ok()) << s.message;
     EXPECT_FALSE(s.reliable());
     EXPECT_TRUE(s.HasFlag(RegistrationFlag::kUnobservableDof)) << s.FullReport();
     // Exactly free_dof eigenvalues vanish (up to round-off); the others are O(1).
@@ -111,17 +138,17 @@ TEST(Registration, BadInputEndsWithoutAPose) {
   const testing::AnalyticSurface part = testing::MakeBracket();
   auto run = [&](const Scan& scan) { return RunRegistration(RegistrationOptions(), part, nullptr, scan); };
   const RegistrationSummary empty = run(Scan());
-  EXPECT_EQ(empty.termination, RegistrationTermination::kBadInput);
+  EXPECT_EQ(empty.termination, RegistrationSummary::Termination::kBadInput);
   EXPECT_EQ(empty.message, "the scan is empty");
   Scan tiny;
   tiny.points.assign(30, Eigen::Vector3d(1, 2, 3));
   const RegistrationSummary few = run(tiny);
-  EXPECT_EQ(few.termination, RegistrationTermination::kBadInput);
+  EXPECT_EQ(few.termination, RegistrationSummary::Termination::kBadInput);
   EXPECT_NE(few.message.find("30 finite points"), std::string::npos) << few.message;
   Scan nan;
   nan.points.assign(5000, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
   const RegistrationSummary all_nan = run(nan);
-  EXPECT_EQ(all_nan.termination, RegistrationTermination::kBadInput);
+  EXPECT_EQ(all_nan.termination, RegistrationSummary::Termination::kBadInput);
   EXPECT_NE(all_nan.message.find("no finite point"), std::string::npos) << all_nan.message;
   // The same scan in micrometres read as millimetres: 1000x the CAD.
   ScanSpec spec;
@@ -129,14 +156,14 @@ TEST(Registration, BadInputEndsWithoutAPose) {
   Scan big = MakeScan(part, spec, &testing::TestRng());
   for (auto& p : big.points) p *= 1000.0;
   const RegistrationSummary units = run(big);
-  EXPECT_EQ(units.termination, RegistrationTermination::kBadInput);
+  EXPECT_EQ(units.termination, RegistrationSummary::Termination::kBadInput);
   EXPECT_FALSE(units.reliable());
   EXPECT_EQ(units.message, "scan extent " + std::to_string(std::lround(units.scan_extent_mm)) + " mm vs CAD " +
                                std::to_string(std::lround(units.cad_extent_mm)) + " mm: check --units");
   EXPECT_NEAR(units.scan_extent_mm / units.cad_extent_mm, 1000.0, 20.0);
   RegistrationOptions bad;
-  bad.num_trials = 0;
-  EXPECT_EQ(RunRegistration(bad, part, nullptr, big).termination, RegistrationTermination::kBadInput);
+  bad.lmeds.num_trials = 0;
+  EXPECT_EQ(RunRegistration(bad, part, nullptr, big).termination, RegistrationSummary::Termination::kBadInput);
 }
 
 TEST(Registration, CancelledBeforeStartEndsCancelled) {
@@ -147,7 +174,7 @@ TEST(Registration, CancelledBeforeStartEndsCancelled) {
   Progress progress;
   progress.Cancel();
   const RegistrationSummary s = RunRegistration(RegistrationOptions(), part, nullptr, scan, &progress);
-  EXPECT_EQ(s.termination, RegistrationTermination::kCancelled);
+  EXPECT_EQ(s.termination, RegistrationSummary::Termination::kCancelled);
   EXPECT_FALSE(s.reliable());
 }
 

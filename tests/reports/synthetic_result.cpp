@@ -110,7 +110,7 @@ SyntheticPart MakeSyntheticPart(int nx, int ny, size_t num_points, double sigma_
   spec.faces = {tight, not_inspected};
 
   RegistrationSummary reg;
-  reg.termination = RegistrationTermination::kConverged;
+  reg.termination = RegistrationSummary::Termination::kConverged;
   reg.num_points = reg.num_finite_points = num_points;
   reg.num_inliers = static_cast<size_t>(0.985 * num_points);
   reg.inlier_fraction = 0.985;
