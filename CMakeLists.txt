@@ -36,6 +36,7 @@ add_subdirectory(registration)
 add_subdirectory(segmentation)
 add_subdirectory(inspect)
 add_subdirectory(reports)
+add_subdirectory(history)
 add_subdirectory(gui)
 add_subdirectory(app)
 # Fixture generators (make_demo_part).

@@ -4,6 +4,9 @@
 #   ./dev.sh test    install what is missing, build, run every test (non-zero on any failure)
 #   ./dev.sh build   install what is missing and build only
 #   ./dev.sh bench   build and run the benchmarks (figures for bench/README.md)
+# Tests that need a server (PostgreSQL, a one-node Slurm cluster) start their own from the
+# packages below; with CADINSPECT_REQUIRE_SERVERS=1 (.ci/run sets it) one that cannot start
+# fails, otherwise it is skipped with the reason.
 set -euo pipefail
 cd "$(dirname "$0")"
 ROOT=$(pwd)
@@ -21,6 +24,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   qtbase5-dev libvtk9-dev libvtk9-qt-dev
   poppler-utils xvfb xauth libgl1-mesa-dri fonts-dejavu-core
+  libsqlite3-dev sqlite3 libpq-dev libssl-dev
+  postgresql slurm-wlm munge libxml2-utils
 )
 
 install_packages() {

@@ -1,17 +1,22 @@
 cadinspect_add_library(NAME app
   SOURCES
+    batch_command.cpp
+    batch_manifest.cpp
+    batch_runner.cpp
     command_line.cpp
     commands.cpp
     deviation_command.cpp
     info_command.cpp
     inspect_command.cpp
+    inspection_outputs.cpp
     register_command.cpp
     report_command.cpp
     segment_command.cpp
     simulate_command.cpp
+    spc_command.cpp
     view_command.cpp
-  PUBLIC_DEPS cadinspect::inspect cadinspect::reports
-  PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+  PUBLIC_DEPS cadinspect::inspect cadinspect::reports cadinspect::history
+  PRIVATE_DEPS CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json TBB::tbb)
 
 add_executable(cadinspect main.cpp)
 target_link_libraries(cadinspect PRIVATE cadinspect::app)

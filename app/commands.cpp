@@ -18,6 +18,8 @@ const std::vector<Command>& Commands() {
       {"inspect", "inspect a scan against its CAD and tolerances: PASS/REWORK/FAIL/INCONCLUSIVE", RunInspectCommand},
       {"segment", "label every scan point with its CAD face, write labels.csv", RunSegmentCommand},
       {"report", "re-render the PDF conformance report of a result directory", RunReportCommand},
+      {"batch", "inspect many parts (a manifest, or scans appearing in a folder) into the history database", RunBatchCommand},
+      {"spc", "statistical process control of a characteristic over the inspected parts: charts, rules, Cp/Cpk", RunSpcCommand},
       {"view", "interactive viewer of a result (or of raw inputs, inspected on the fly)", RunViewCommand},
   };
   return kCommands;

@@ -31,5 +31,7 @@ int RunRegisterCommand(const std::vector<std::string>& args);
 int RunSegmentCommand(const std::vector<std::string>& args);
 int RunReportCommand(const std::vector<std::string>& args);
 int RunViewCommand(const std::vector<std::string>& args);
+int RunBatchCommand(const std::vector<std::string>& args);
+int RunSpcCommand(const std::vector<std::string>& args);
 
 }  // namespace cadinspect

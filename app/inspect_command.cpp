@@ -3,7 +3,8 @@
 // docs/result_schema.md) and, unless --report leaves pdf out, DIR/report.pdf with its images
 // and histograms.csv (reports/pdf_report.h);
 // prints the per-face table and the verdict; exits with the verdict code 0 / 10 / 20 / 30
-// (2 usage or tolerance-spec error, 3 unreadable input, 4 internal error).
+// (2 usage or tolerance-spec error, 3 unreadable input, 4 internal error). With --serial the
+// inspection is also stored in the history database (history/history_store.h).
 //
 // The tolerance file is checked against the CAD model before the scan is read: a bad spec
 // runs nothing. Dates: SOURCE_DATE_EPOCH (seconds, UTC) when set, so that two runs on the
@@ -17,38 +18,21 @@
 #include <sstream>
 
 #include "app/command_line.h"
+#include "app/batch_manifest.h"
 #include "app/commands.h"
+#include "app/inspection_outputs.h"
 #include "cad/model_cache.h"
 #include "common/logging.h"
+#include "history/history_store.h"
 #include "inspect/inspection.h"
 #include "inspect/inspection_files.h"
-#include "reports/report_images.h"
-#include "reports/pdf_report.h"
+#include "reports/qif_results.h"
 #include "reports/result_files.h"
 
 namespace cadinspect {
 namespace {
 
 constexpr const char* kName = "inspect";
-
-struct Outputs {
-  bool pdf = false;
-};
-
-// "--report pdf,csv,json": csv and json are always written (the output contract); pdf adds
-// report.pdf and the report's images and histograms.csv.
-bool ParseReports(const std::string& text, Outputs* out, std::string* error) {
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (item == "pdf") out->pdf = true;
-    else if (item != "csv" && item != "json") {
-      *error = "--report '" + text + "': items must be pdf, csv or json";
-      return false;
-    }
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -57,6 +41,7 @@ int RunInspectCommand(const std::vector<std::string>& args) {
                "registration, segmentation, per-face statistics, form fits, verdict. Exit code: "
                "0 PASS, 10 REWORK, 20 FAIL, 30 INCONCLUSIVE", kName);
   std::string cad_path, scan_path, tol_path, out_dir, reports = "pdf,csv,json", units_text = "mm", cad_units_text = "mm";
+  std::string serial, db_location;
   uint64_t seed = 1;
   double chord_mm = 0.0;
   bool aligned = false, verbose = false;
@@ -64,7 +49,11 @@ int RunInspectCommand(const std::vector<std::string>& args) {
   app.add_option("--scan", scan_path, "scan of the part (PLY, PCD, XYZ/ASC/CSV)")->required();
   app.add_option("--tolerances", tol_path, "tolerance specification (YAML or JSON)")->required();
   app.add_option("--out", out_dir, "result directory (created when missing)")->required();
-  app.add_option("--report", reports, "outputs: pdf,csv,json (default all; csv and json are always written)");
+  app.add_option("--report", reports, "outputs: pdf,csv,json,qif (default all; csv, json and qif are always written)");
+  app.add_option("--serial", serial, "the part's serial number: written into the results and, with it, the inspection "
+                                     "is stored in the history database");
+  app.add_option("--db", db_location, "history database: an SQLite file or postgresql://... (default with --serial: "
+                                      "history.sqlite beside the result directory)");
   app.add_option("--units", units_text, "unit of the scan file's coordinates: mm, cm, m, in");
   app.add_option("--cad-units", cad_units_text, "unit of a mesh CAD file (STL/PLY/OBJ): mm, cm, m, in");
   app.add_option("--chord-tolerance", chord_mm, "tessellation chord tolerance, mm (0: automatic)");
@@ -75,9 +64,16 @@ int RunInspectCommand(const std::vector<std::string>& args) {
   int exit_code = 0;
   if (!ParseCommandLine(app, args, &exit_code)) return exit_code;
 
-  Outputs outputs;
+  InspectionOutputs outputs;
   std::string error;
-  if (!ParseReports(reports, &outputs, &error)) return FailCommand(kName, Status::InvalidArgument(error));
+  if (Status s = ParseReportList(reports, &outputs); !s.ok()) return FailCommand(kName, s);
+  if (!serial.empty() && !IsUsableSerial(serial)) {
+    return FailCommand(kName, Status::InvalidArgument("--serial '" + serial + "': must not be empty or hold '/', '\\' or control characters"));
+  }
+  if (!db_location.empty() && serial.empty()) return FailCommand(kName, Status::InvalidArgument("--db needs --serial"));
+  if (!serial.empty() && db_location.empty()) {
+    db_location = (std::filesystem::path(out_dir).lexically_normal().parent_path() / "history.sqlite").string();
+  }
   InspectionFiles files;
   files.cad_path = cad_path;
   files.scan_path = scan_path;
@@ -96,26 +92,23 @@ int RunInspectCommand(const std::vector<std::string>& args) {
   options.registration.seed = seed;
   options.skip_registration = aligned;
 
+  // The database first: an unusable one is found before the inspection runs.
+  std::unique_ptr<HistoryStore> store;
+  if (!db_location.empty()) {
+    if (Status s = HistoryStore::Open(db_location, {}, &store); !s.ok()) return FailCommand(kName, s);
+  }
   TerminalProgress progress;
   CadModel model;
   InspectionResult result;
   InspectionSummary summary;
   Status st = RunInspectionOnFiles(files, options, &model, &result, &summary, &progress);
   if (!st.ok()) return FailCommand(kName, st);
+  result.inputs.serial = serial;
   const double read_seconds = result.times.read_seconds;
-
-  const auto tw = std::chrono::steady_clock::now();
-  if (!(st = WriteResultFiles(out_dir, result)).ok()) return FailCommand(kName, st);
-  const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
-  if (outputs.pdf) {
-    PdfReportOptions pdf_options;
-    pdf_options.creation_time_utc = InspectionTimeUtc();
-    ReportImages images;
-    const PdfReportSummary pdf = WritePdfReport(result, &model.mesh, pdf_options, out_dir + "/report.pdf", &images);
-    if (!pdf.ok()) return FailCommand(kName, Status::InvalidInput(out_dir + "/report.pdf: " + pdf.message));
-    if (!(st = WriteReportImages(images, out_dir)).ok()) return FailCommand(kName, st);
-    if (verbose) std::cerr << pdf.BriefReport() << "\n";
-  }
+  double write_seconds = 0.0;
+  if (!(st = WriteInspectionOutputs(out_dir, result, model, outputs, verbose, &write_seconds)).ok()) return FailCommand(kName, st);
+  std::string stored;
+  if (store && !(st = StoreInspection(store.get(), result, serial, out_dir, &stored)).ok()) return FailCommand(kName, st);
 
   if (verbose) {
     std::cerr << result.registration.FullReport() << "\n" << result.segmentation.FullReport() << "\n";
@@ -127,8 +120,9 @@ int RunInspectCommand(const std::vector<std::string>& args) {
   std::cout << FaceTable(result);
   for (const VerdictReason& r : result.reasons) std::cout << "  - " << ToString(r.verdict) << ": " << r.text << "\n";
   std::cout << "verdict: " << ToString(result.verdict) << "\n";
-  std::cout << "wrote " << out_dir << "/" << kResultJsonName << ", " << kFacesCsvName << ", " << kPointsCsvName
-            << (outputs.pdf ? ", report.pdf, histograms.csv, images" : "") << "\n";
+  std::cout << "wrote " << out_dir << "/" << kResultJsonName << ", " << kFacesCsvName << ", " << kPointsCsvName << ", "
+            << kResultQifName << (outputs.pdf ? ", report.pdf, histograms.csv, images" : "") << "\n";
+  if (!stored.empty()) std::cout << stored << "\n";
   return ExitCodeFor(result.verdict);
 }
 

@@ -35,6 +35,8 @@ int RunViewerCommand(const std::vector<std::string>& args) {
   app.add_option("--worst", o.settings.segment_worst_n, "segments for the N worst points of the part");
   app.add_flag("--hide-outliers", o.settings.hide_outliers, "hide outliers and unlabelled points");
   app.add_flag("!--no-cad", o.settings.show_cad, "do not shade the CAD faces");
+  app.add_option("--db", o.history_db, "history database for the History menu (default: history.sqlite beside "
+                                       "the result directory, when there is one)");
   app.add_option("--view", o.view, "standard view: iso, top, front");
   app.add_option("--width", o.width_px, "window width, px");
   app.add_option("--height", o.height_px, "window height, px");

@@ -49,3 +49,8 @@ if(CADINSPECT_FLANN_CPP AND CADINSPECT_LZ4 AND CADINSPECT_FLANN_INCLUDE)
   target_include_directories(bench_segmentation PRIVATE ${CADINSPECT_FLANN_INCLUDE})
   target_compile_definitions(bench_segmentation PRIVATE CADINSPECT_HAVE_FLANN)
 endif()
+
+# History database: storing a 664-face inspection (<= 50 ms), SPC over 1 000 parts (<= 1 s)
+# (issue 20). bench_batch.sh measures the batch overhead per part against `cadinspect inspect`.
+add_executable(bench_history bench_history.cpp)
+target_link_libraries(bench_history PRIVATE cadinspect::history benchmark::benchmark)

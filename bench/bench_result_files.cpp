@@ -86,6 +86,7 @@ void BM_WritePointsCsv(benchmark::State& state) {
   ResultFileOptions options;
   options.write_json = false;
   options.write_faces_csv = false;
+  options.write_qif = false;
   double cpu = 0.0;
   for (auto _ : state) {
     const double c0 = ProcessCpuSeconds();

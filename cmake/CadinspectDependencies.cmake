@@ -10,6 +10,10 @@ find_package(CLI11 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(PNG REQUIRED)
 find_package(nanoflann REQUIRED)
+# history/: the inspection database (SQLite embedded, PostgreSQL through libpq) and SHA-256.
+find_package(SQLite3 REQUIRED)
+find_package(PostgreSQL REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 # libharu has no CMake config in Debian.
 find_library(HPDF_LIBRARY NAMES hpdf REQUIRED)

@@ -13,6 +13,7 @@ endif()
 message(STATUS "cadinspect: GUI enabled (Qt ${Qt5_VERSION}, VTK ${VTK_VERSION})")
 cadinspect_add_library(NAME gui
   SOURCES
+    face_history.cpp
     interactive_level.cpp
     legend_widget.cpp
     main_window.cpp
@@ -20,6 +21,6 @@ cadinspect_add_library(NAME gui
     scene.cpp
     view_state.cpp
     viewer.cpp
-  PUBLIC_DEPS cadinspect::reports Qt5::Widgets
+  PUBLIC_DEPS cadinspect::reports cadinspect::history Qt5::Widgets
   PRIVATE_DEPS ${VTK_LIBRARIES} TBB::tbb)
 vtk_module_autoinit(TARGETS cadinspect_gui MODULES ${VTK_LIBRARIES})

@@ -32,6 +32,7 @@
 #include <functional>
 
 #include "common/atomic_file.h"
+#include "gui/face_history.h"
 #include "gui/legend_widget.h"
 #include "reports/histogram.h"
 #include "reports/pdf_report.h"
@@ -246,6 +247,16 @@ void MainWindow::BuildUi() {
   file->addAction("Save view as PNG...", this, [this] { SaveSnapshot(); });
   file->addSeparator();
   file->addAction("Quit", this, [this] { close(); });
+  QMenu* history = menuBar()->addMenu("&History");
+  history_action_ = history->addAction("Selected face over the stored parts...", this, [this] {
+    const int face = state_ ? state_->settings().selected_face : 0;
+    if (face <= 0) {
+      QMessageBox::information(this, "Face history", "Select a face first.");
+      return;
+    }
+    ShowFaceHistory(this, history_db_, face);
+  });
+  history_action_->setEnabled(false);
   QMenu* view = menuBar()->addMenu("&View");
   const std::pair<const char*, StandardView> views[] = {
       {"Iso", StandardView::kIso}, {"Top", StandardView::kTop}, {"Front", StandardView::kFront}};
@@ -256,6 +267,12 @@ void MainWindow::BuildUi() {
       Render();
     });
   }
+}
+
+void MainWindow::SetHistoryDatabase(const std::string& location) {
+  history_db_ = location;
+  history_action_->setEnabled(!location.empty());
+  history_action_->setToolTip(QString::fromStdString(location));
 }
 
 void MainWindow::SetResult(InspectionResult result, std::unique_ptr<CadModel> model) {

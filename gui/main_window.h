@@ -49,6 +49,8 @@ class MainWindow : public QMainWindow {
   // interaction figures of bench/README.md (gui/measure_interaction.cpp).
   std::string MeasureInteraction(int frames);
   ViewState* state() { return state_.get(); }
+  // The history database of the shown part's inspections (History menu; "" none).
+  void SetHistoryDatabase(const std::string& location);
 
  private:
   void BuildUi();
@@ -68,6 +70,8 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<ViewState> state_;
   std::unique_ptr<Scene> scene_;
   bool syncing_ = false;
+  std::string history_db_;
+  class QAction* history_action_ = nullptr;
   class QTimer* still_render_ = nullptr;
 
   QVTKOpenGLNativeWidget* vtk_widget_ = nullptr;

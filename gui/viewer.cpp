@@ -11,6 +11,7 @@
 #include <atomic>
 #include <iostream>
 #include <mutex>
+#include <filesystem>
 #include <thread>
 
 #include "cad/model_cache.h"
@@ -106,6 +107,12 @@ int RunViewer(const ViewerOptions& options) {
   QApplication app(argc, argv);
   MainWindow window;
   window.resize(options.width_px, options.height_px);
+  std::string history_db = options.history_db;
+  if (history_db.empty() && !options.result_dir.empty()) {
+    const std::filesystem::path beside = std::filesystem::path(options.result_dir).lexically_normal().parent_path() / "history.sqlite";
+    if (std::filesystem::exists(beside)) history_db = beside.string();
+  }
+  window.SetHistoryDatabase(history_db);
 
   int exit_code = 0;
   auto finish_setup = [&] {

@@ -28,6 +28,9 @@ struct ViewerOptions {
   ViewSettings settings;
   bool set_interval = false;
   std::string view = "iso";
+  // The history database behind the History menu; "" with a result directory: its parent's
+  // history.sqlite when there is one (where `cadinspect batch` puts it).
+  std::string history_db;
   int width_px = 1500;
   int height_px = 950;
   bool Check(std::string* error) const;

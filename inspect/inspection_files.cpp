@@ -64,31 +64,36 @@ Status ReadModelAndScan(const std::string& cad_path, const CadReadOptions& cad_o
   return ReadScanAndProjector(scan_path, scan_units, projection, *model, scan, projector);
 }
 
-Status RunInspectionOnFiles(const InspectionFiles& files, const InspectionOptions& options,
-                            CadModel* model, InspectionResult* result, InspectionSummary* summary,
-                            Progress* progress) {
+namespace {
+
+// The checks and the specification: a bad one is a usage error (exit 2) found before anything
+// heavy runs.
+Status CheckAndLoadSpec(const InspectionFiles& files, const InspectionOptions& options, ToleranceSpec* spec) {
   std::string error;
   if (!options.Check(&error)) return Status::InvalidArgument(error);
   if (!files.cad.Check(&error)) return Status::InvalidArgument(error);
-  // The spec first: a bad spec is a usage error (exit 2) and nothing heavy should run.
-  ToleranceSpec spec;
-  if (Status s = LoadToleranceSpec(files.tolerance_path, &spec); !s.ok()) return s;
-  if (!spec.Check(&error)) return Status::InvalidArgument(files.tolerance_path + ": " + error);
-  const auto start = std::chrono::steady_clock::now();
-  if (Status s = ReadModel(files.cad_path, files.cad, model, progress); !s.ok()) return s;
+  if (Status s = LoadToleranceSpec(files.tolerance_path, spec); !s.ok()) return s;
+  if (!spec->Check(&error)) return Status::InvalidArgument(files.tolerance_path + ": " + error);
+  return Status::Ok();
+}
+
+// From the read model on: the spec against the model, the scan, the pipeline.
+Status InspectOnModel(const InspectionFiles& files, const InspectionOptions& options, const ToleranceSpec& spec,
+                      const CadModel& model, std::chrono::steady_clock::time_point start, InspectionResult* result,
+                      InspectionSummary* summary, Progress* progress) {
   // Entries naming faces the model does not have are usage errors (exit 2), found before the
   // scan is read.
   std::vector<FaceTolerance> per_face;
-  if (Status s = spec.Resolve(*model, &per_face); !s.ok()) return s;
+  if (Status s = spec.Resolve(model, &per_face); !s.ok()) return s;
   Scan scan;
   std::unique_ptr<CadProjector> projector;
-  if (Status s = ReadScanAndProjector(files.scan_path, files.scan_units, ProjectionOptions{}, *model, &scan, &projector);
+  if (Status s = ReadScanAndProjector(files.scan_path, files.scan_units, ProjectionOptions{}, model, &scan, &projector);
       !s.ok()) {
     return s;
   }
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  *summary = RunInspection(options, *model, *projector, scan, spec, result, progress);
+  *summary = RunInspection(options, model, *projector, scan, spec, result, progress);
   if (!summary->has_verdict()) {
     return summary->termination == InspectionSummary::Termination::kCancelled
                ? Status::Cancelled(summary->message)
@@ -102,6 +107,25 @@ Status RunInspectionOnFiles(const InspectionFiles& files, const InspectionOption
   result->times.read_seconds = read_seconds;
   summary->times.read_seconds = read_seconds;
   return Status::Ok();
+}
+
+}  // namespace
+
+Status RunInspectionOnFiles(const InspectionFiles& files, const InspectionOptions& options,
+                            CadModel* model, InspectionResult* result, InspectionSummary* summary,
+                            Progress* progress) {
+  ToleranceSpec spec;
+  if (Status s = CheckAndLoadSpec(files, options, &spec); !s.ok()) return s;
+  const auto start = std::chrono::steady_clock::now();
+  if (Status s = ReadModel(files.cad_path, files.cad, model, progress); !s.ok()) return s;
+  return InspectOnModel(files, options, spec, *model, start, result, summary, progress);
+}
+
+Status RunInspectionOnModel(const InspectionFiles& files, const InspectionOptions& options, const CadModel& model,
+                            InspectionResult* result, InspectionSummary* summary, Progress* progress) {
+  ToleranceSpec spec;
+  if (Status s = CheckAndLoadSpec(files, options, &spec); !s.ok()) return s;
+  return InspectOnModel(files, options, spec, model, std::chrono::steady_clock::now(), result, summary, progress);
 }
 
 }  // namespace cadinspect

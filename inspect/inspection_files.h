@@ -43,6 +43,11 @@ Status RunInspectionOnFiles(const InspectionFiles& files, const InspectionOption
                             CadModel* model, InspectionResult* result, InspectionSummary* summary,
                             Progress* progress = nullptr);
 
+// RunInspectionOnFiles on a model already read from files.cad_path with files.cad (a batch
+// reads each model once): the same checks, spec and scan reading, pipeline and result.
+Status RunInspectionOnModel(const InspectionFiles& files, const InspectionOptions& options, const CadModel& model,
+                            InspectionResult* result, InspectionSummary* summary, Progress* progress = nullptr);
+
 // Seconds since the epoch (UTC) of an inspection or report: SOURCE_DATE_EPOCH (the
 // reproducible-builds convention) when set, so the same inputs give byte-identical files;
 // otherwise now.

@@ -76,6 +76,7 @@ struct InspectionInputs {
   std::string date_utc;         // ISO 8601, "2026-12-12T09:00:00Z"
   std::string program_version;  // cadinspect version
   uint64_t seed = 0;            // registration seed
+  std::string serial;           // the part's serial number ("" when not given)
 };
 
 // Wall time of each stage, seconds.

@@ -6,6 +6,7 @@ cadinspect_add_library(NAME reports
     pdf_face_pages.cpp
     pdf_report.cpp
     pdf_summary_pages.cpp
+    qif_results.cpp
     render.cpp
     report_images.cpp
     result_files.cpp

@@ -10,6 +10,7 @@
 #include "common/atomic_file.h"
 #include "common/file_parse.h"
 #include "common/number_format.h"
+#include "reports/qif_results.h"
 #include "registration/registration_json.h"
 
 namespace cadinspect {
@@ -354,7 +355,7 @@ Status ReadPointsCsv(const std::string& path, std::vector<PointRecord>* points) 
 }  // namespace
 
 bool ResultFileOptions::Check(std::string* error) const {
-  if (!write_json && !write_faces_csv && !write_points_csv) {
+  if (!write_json && !write_faces_csv && !write_points_csv && !write_qif) {
     if (error) *error = "ResultFileOptions: every file is switched off";
     return false;
   }
@@ -377,6 +378,7 @@ std::string ResultJsonText(const InspectionResult& result) {
   j["inputs"] = Json{{"cad_path", in.cad_path}, {"scan_path", in.scan_path}, {"tolerance_path", in.tolerance_path},
                      {"spec_name", in.spec_name}, {"scan_points", in.scan_points}, {"cad_faces", in.cad_faces},
                      {"date_utc", in.date_utc}, {"program_version", in.program_version}, {"seed", in.seed}};
+  if (!in.serial.empty()) j["inputs"]["serial"] = in.serial;
   nlohmann::json reg;
   ToJson(result.registration, &reg);
   j["registration"] = Json::parse(reg.dump());
@@ -456,6 +458,7 @@ Status WriteResultFiles(const std::string& dir, const InspectionResult& result, 
     if (!st.ok()) return st;
     if (!(st = file.Commit()).ok()) return st;
   }
+  if (options.write_qif && !(st = WriteFileAtomically(dir + "/" + kResultQifName, QifResultsText(result))).ok()) return st;
   // result.json last: its presence marks a complete result directory.
   json_task.wait();
   if (options.write_json && !(st = WriteFileAtomically(dir + "/" + kResultJsonName, json_text)).ok()) return st;
@@ -488,7 +491,7 @@ Status ReadResultFiles(const std::string& dir, InspectionResult* result) {
                   in.at("tolerance_path").get<std::string>(), in.at("spec_name").get<std::string>(),
                   in.at("scan_points").get<int64_t>(), in.at("cad_faces").get<int>(),
                   in.at("date_utc").get<std::string>(), in.at("program_version").get<std::string>(),
-                  in.at("seed").get<uint64_t>()};
+                  in.at("seed").get<uint64_t>(), in.value("serial", std::string())};
     const Json& reg = j.at("registration");
     RegistrationSummary& r = out.registration;
     FromString(reg.at("termination").get<std::string>(), &r.termination);

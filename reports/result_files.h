@@ -1,8 +1,9 @@
 #pragma once
 // The result directory of an inspection (docs/result_schema.md): result.json (versioned
-// schema), faces.csv (one row per CAD face plus the part row) and points.csv (one row per scan
-// point). Byte-deterministic: numbers use fixed formats (lengths %.6f mm, curvatures and
-// ratios %.9g, NaN as "nan" in CSV and null in JSON), keys in a fixed order, LF line ends.
+// schema), faces.csv (one row per CAD face plus the part row), points.csv (one row per scan
+// point) and result.qif (QIF 3.0 Results, reports/qif_results.h). Byte-deterministic:
+// numbers use fixed formats (lengths %.6f mm, curvatures and ratios %.9g, NaN as "nan" in CSV
+// and null in JSON), keys in a fixed order, LF line ends.
 // Every file is written atomically (common/atomic_file.h).
 
 #include <string>
@@ -32,6 +33,7 @@ struct ResultFileOptions {
   bool write_json = true;
   bool write_faces_csv = true;
   bool write_points_csv = true;
+  bool write_qif = true;  // result.qif, QIF 3.0 Results (reports/qif_results.h)
   bool Check(std::string* error) const;
 };
 

@@ -8,3 +8,12 @@ cadinspect_add_test(app info_command_cad_test
   SOURCES info_command_cad_test.cpp ${PROJECT_SOURCE_DIR}/tests/cad/occt_test_shapes.cpp
   DEPS cadinspect::cad cadinspect_occt nlohmann_json::nlohmann_json)
 cadinspect_add_test(app inspect_command_test SOURCES inspect_command_test.cpp DEPS nlohmann_json::nlohmann_json)
+# Production: batch, SPC, the Slurm job array (tests start PostgreSQL and Slurm themselves).
+add_library(cadinspect_small_scans STATIC small_scans.cpp)
+target_link_libraries(cadinspect_small_scans PUBLIC cadinspect::testing cadinspect::acquisition cadinspect::cad)
+cadinspect_add_test(app batch_manifest_test SOURCES batch_manifest_test.cpp DEPS cadinspect::app)
+cadinspect_add_test(app batch_command_test SOURCES batch_command_test.cpp
+  DEPS cadinspect_small_scans cadinspect::history nlohmann_json::nlohmann_json)
+cadinspect_add_test(app spc_command_test SOURCES spc_command_test.cpp DEPS cadinspect_small_scans)
+cadinspect_add_test(app slurm_batch_test SOURCES slurm_batch_test.cpp
+  DEPS cadinspect_small_scans nlohmann_json::nlohmann_json)

@@ -81,7 +81,7 @@ TEST(InspectCommand, UsageAndInputErrors) {
   EXPECT_THAT(r.err, HasSubstr("missing.ply"));
   r = Inspect(Demo("scan_nominal.ply"), Demo("tolerances.yaml"), dir + "/out", "--report pdf,html");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("pdf, csv or json"));
+  EXPECT_THAT(r.err, HasSubstr("pdf, csv, json or qif"));
   r = Inspect(Demo("scan_nominal.ply"), dir + "/none.yaml", dir + "/out");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.err, HasSubstr("none.yaml"));

@@ -8,3 +8,5 @@ cadinspect_add_test(reports result_files_test SOURCES result_files_test.cpp synt
 cadinspect_add_test(reports report_command_test SOURCES report_command_test.cpp synthetic_result.cpp
   DEPS cadinspect::reports nlohmann_json::nlohmann_json)
 add_dependencies(reports_report_command_test cadinspect)
+cadinspect_add_test(reports qif_results_test SOURCES qif_results_test.cpp synthetic_result.cpp DEPS cadinspect::reports)
+add_dependencies(reports_qif_results_test cadinspect)

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "reports/qif_results.h"
 #include "tests/reports/synthetic_result.h"
 #include "tests/testing/testing.h"
 
@@ -62,15 +63,15 @@ TEST(ResultFiles, AreByteDeterministic) {
   const std::string dir_a = testing::MakeTempDir() + "/a", dir_b = testing::MakeTempDir() + "/b";
   ASSERT_TRUE(WriteResultFiles(dir_a, a.result).ok());
   ASSERT_TRUE(WriteResultFiles(dir_b, b.result).ok());
-  for (const char* name : {kResultJsonName, kFacesCsvName, kPointsCsvName}) {
+  for (const char* name : {kResultJsonName, kFacesCsvName, kPointsCsvName, kResultQifName}) {
     EXPECT_EQ(testing::ReadFile(dir_a + "/" + name), testing::ReadFile(dir_b + "/" + name)) << name;
   }
   // The streamed, block-parallel points.csv equals the one-piece text.
   EXPECT_EQ(testing::ReadFile(dir_a + "/" + kPointsCsvName), PointsCsvText(a.result));
-  // Nothing but the three files: no temporaries left behind.
+  // Nothing but the four files: no temporaries left behind.
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir_a)) files += e.is_regular_file();
-  EXPECT_EQ(files, 3);
+  EXPECT_EQ(files, 4);
 }
 
 TEST(ResultFiles, CsvShapes) {
