@@ -40,7 +40,7 @@ Status MakeInspectionRecord(const InspectionResult& result, const std::string& s
   r.verdict = ToString(result.verdict);
   r.reasons.clear();
   for (const VerdictReason& reason : result.reasons) {
-    if (reason.face_id == 0) r.reasons += (r.reasons.empty() ? "" : "; ") + reason.code;
+    if (reason.face_id == 0) r.reasons += std::string(r.reasons.empty() ? "" : "; ") + ToString(reason.code);
   }
   r.registration_reliable = result.registration.reliable();
   const Eigen::Matrix4d m = result.registration.cad_from_scan.Matrix();

@@ -69,11 +69,11 @@ const char* InspectionStatus(Verdict v) {
 }
 
 // The worst verdict among a face's reasons whose code is one of codes; PASS when none.
-Verdict ReasonVerdict(const FaceResult& face, std::initializer_list<const char*> codes) {
+Verdict ReasonVerdict(const FaceResult& face, std::initializer_list<ReasonCode> codes) {
   Verdict worst = Verdict::kPass;
   auto rank = [](Verdict v) { return v == Verdict::kFail ? 3 : v == Verdict::kInconclusive ? 2 : v == Verdict::kRework ? 1 : 0; };
   for (const VerdictReason& r : face.reasons) {
-    for (const char* code : codes) {
+    for (ReasonCode code : codes) {
       if (r.code == code && rank(r.verdict) > rank(worst)) worst = r.verdict;
     }
   }
@@ -111,7 +111,7 @@ void AddFormCharacteristics(const FaceResult& f, int index, std::vector<Characte
       c.status = "NOT_ANALYZED";
     } else if (f.form && f.form->fitted && std::isfinite(f.form->form_error_mm)) {
       c.value_mm = f.form->form_error_mm;
-      c.status = CharacteristicStatus(ReasonVerdict(f, {"form"}));
+      c.status = CharacteristicStatus(ReasonVerdict(f, {ReasonCode::kForm}));
     } else {
       c.status = "INDETERMINATE";  // no fit: the form was not measured
     }
@@ -137,7 +137,8 @@ Characteristic BandCharacteristic(const FaceResult& f, int index) {
     c.worst_positive_mm = s.max_mm;
     c.worst_negative_mm = s.min_mm;
   }
-  c.status = CharacteristicStatus(ReasonVerdict(f, {"deficit", "excess", "coverage", "too_few_points", "fit_failed"}));
+  c.status = CharacteristicStatus(ReasonVerdict(f, {ReasonCode::kDeficit, ReasonCode::kExcess, ReasonCode::kCoverage,
+                                                  ReasonCode::kTooFewPoints}));
   return c;
 }
 
