@@ -51,8 +51,12 @@ std::string NumberPlaceholders(const std::string& sql) {
   std::string out;
   int n = 0;
   for (char c : sql) {
-    if (c == '?') out += "$" + std::to_string(++n);
-    else out.push_back(c);
+    if (c != '?') {
+      out.push_back(c);
+      continue;
+    }
+    out.push_back('$');
+    out += std::to_string(++n);
   }
   return out;
 }
