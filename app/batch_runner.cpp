@@ -31,7 +31,9 @@ const CadModel* BatchRunner::Model(const std::string& cad_path, const CadReadOpt
     cached.model = std::make_unique<CadModel>();
     CadReadSummary summary;
     cached.status = ReadCadModel(cad_path, options, cached.model.get(), &summary);
-    if (cached.status.ok()) CI_LOG(kInfo) << cad_path << ": " << summary.BriefReport();
+    if (cached.status.ok()) {
+      CI_LOG(kInfo) << cad_path << ": " << summary.BriefReport();
+    }
     it = models_.emplace(key, std::move(cached)).first;
   }
   *status = it->second.status;
