@@ -93,7 +93,7 @@ bool RefineOnSurface(const Context& c, const RayHit& hit, const Eigen::Vector3d&
   const Face& face = c.model.face(hit.face_id);
   const Mesh& mesh = c.model.mesh;
   const Eigen::Vector3i& tri = mesh.triangles[static_cast<size_t>(hit.triangle)];
-  if (!face.surface || mesh.vertex_uv.size() != mesh.vertices.size()) {
+  if (!face.has_exact_surface() || mesh.vertex_uv.size() != mesh.vertices.size()) {
     // A mesh face: the triangle is the surface (tangent-plane displacement).
     const Eigen::Vector3d n = mesh.TriangleNormal(static_cast<size_t>(hit.triangle));
     const double slope = dir.dot(n);

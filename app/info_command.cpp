@@ -8,8 +8,11 @@
 // "sensor_origins", "extra_properties", "dropped_non_finite"; meshes add "triangles",
 // "vertices", "degenerate_triangles", "dropped_non_finite", "face_ids".
 // CAD models (IGES/STEP: "kind" "cad") and meshes both list "faces": [{"id", "type",
-// "area_mm2", "source_id", "name", "bbox_mm"}] (meshes: regions grown at 30 degrees, source_id
-// 0, name ""); CAD models add "num_faces", "unsupported_faces", "triangles",
+// "area_mm2", "source_id", "name", "bbox_mm", "evaluation"}] (meshes: regions grown at 30
+// degrees, source_id 0, name ""); "evaluation" is how the face is measured: "nurbs" (exact,
+// our NURBS), "opencascade" (exact, OpenCASCADE's evaluation of a surface with no exact NURBS
+// form; the warnings say why), "mesh" (the triangles of a mesh file) or "unsupported". CAD
+// models add "num_faces", "unsupported_faces", "opencascade_faces", "triangles",
 // "chord_tolerance_mm", "warnings", and "unsupported_reason" on the faces that have one.
 // A file that cannot be read: message naming the file on stderr, exit 3.
 
@@ -90,7 +93,8 @@ Json FacesJson(const CadModel& model) {
   Json faces = Json::array();
   for (const Face& f : model.faces) {
     Json face = {{"id", f.id}, {"type", ToString(f.type)}, {"area_mm2", f.area_mm2},
-                 {"source_id", f.source_id}, {"name", f.name}, {"bbox_mm", BoxJson(f.bbox)}};
+                 {"source_id", f.source_id}, {"name", f.name}, {"bbox_mm", BoxJson(f.bbox)},
+                 {"evaluation", ToString(EvaluationOf(f))}};
     if (!f.unsupported_reason.empty()) face["unsupported_reason"] = f.unsupported_reason;
     faces.push_back(std::move(face));
   }
@@ -144,6 +148,7 @@ Status DescribeCadModel(const std::string& path, Json* out) {
   if (!status.ok()) return status;
   *out = {{"file", path}, {"kind", "cad"}, {"format", model.format}, {"units", "mm"},
           {"num_faces", model.faces.size()}, {"unsupported_faces", summary.unsupported_faces},
+          {"opencascade_faces", summary.opencascade_faces},
           {"triangles", model.mesh.num_triangles()}, {"chord_tolerance_mm", model.chord_tolerance_mm},
           {"bbox_mm", BoxJson(model.BoundingBox())}, {"warnings", summary.warnings},
           {"faces", FacesJson(model)}};
@@ -185,8 +190,8 @@ void PrintText(const Json& j) {
     std::printf("%-22s %s\n", (key + ":").c_str(), text.c_str());
   }
   if (!j.contains("faces")) return;
-  std::printf("\n%6s  %-10s %14s %9s  %-30s  %s\n", "face", "type", "area_mm2", "source", "size_mm",
-              "name");
+  std::printf("\n%6s  %-10s %-11s %14s %9s  %-30s  %s\n", "face", "type", "evaluation", "area_mm2", "source",
+              "size_mm", "name");
   for (const Json& f : j["faces"]) {
     std::string size = "-";
     if (f["bbox_mm"].is_array()) {
@@ -198,9 +203,9 @@ void PrintText(const Json& j) {
     }
     std::string name = f["name"].get<std::string>();
     if (f.contains("unsupported_reason")) name += " [unsupported: " + f["unsupported_reason"].get<std::string>() + "]";
-    std::printf("%6d  %-10s %14s %9d  %-30s  %s\n", f["id"].get<int>(), f["type"].get<std::string>().c_str(),
-                FormatNumber(f["area_mm2"].get<double>()).c_str(), f["source_id"].get<int>(), size.c_str(),
-                name.c_str());
+    std::printf("%6d  %-10s %-11s %14s %9d  %-30s  %s\n", f["id"].get<int>(), f["type"].get<std::string>().c_str(),
+                f["evaluation"].get<std::string>().c_str(), FormatNumber(f["area_mm2"].get<double>()).c_str(),
+                f["source_id"].get<int>(), size.c_str(), name.c_str());
   }
 }
 

@@ -1,5 +1,6 @@
-// Speed of the geometric inner loop (issue 3): closest point on the tessellation, exact
-// point-to-NURBS projection after the seed, index build, side by side with OpenCASCADE's
+// Speed of the geometric inner loop: closest point on the tessellation, exact
+// point-to-NURBS projection after the seed, index build, the same projection on faces left to
+// OpenCASCADE's evaluation (no exact NURBS form), side by side with OpenCASCADE's
 // GeomAPI_ProjectPointOnSurf (default and tree/MIN) and ShapeAnalysis_Surface::NextValueOfUV
 // (hinted with our seed) on the same points and the same NURBS surfaces, and the closest
 // point on the tessellation side by side with Open3D's RaycastingScene when built with it.
@@ -11,6 +12,7 @@
 // object and is much slower); ours runs on all cores (TBB).
 
 #include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <Geom_OffsetSurface.hxx>
 #include <ShapeAnalysis_Surface.hxx>
 #include <Standard_Failure.hxx>
 #include <benchmark/benchmark.h>
@@ -115,7 +117,7 @@ BenchData* MakeData() {
   std::vector<int> triangles;
   double total = 0.0;
   for (size_t t = 0; t < mesh.num_triangles(); ++t) {
-    if (!data->model.face(mesh.triangle_face_id[t]).surface) continue;
+    if (!data->model.face(mesh.triangle_face_id[t]).has_exact_surface()) continue;
     total += mesh.TriangleArea(t);
     cumulative.push_back(total);
     triangles.push_back(static_cast<int>(t));
@@ -303,6 +305,85 @@ void BM_ProjectEndToEnd(benchmark::State& state) {
   state.counters["on_boundary_%"] = 100.0 * boundary / out.size();
 }
 BENCHMARK(BM_ProjectEndToEnd)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// The model with every NURBS face left to OpenCASCADE's evaluation instead, as the reader does
+// for a face with no exact NURBS form: the same surface and parameters as a Geom_BSplineSurface
+// (kind 0), or an offset by 0 mm of it (kind 1: what an offset face costs, the basis's third
+// derivatives and the normal's; the geometry stays the same, so do the points and seeds).
+struct OcctPathData {
+  CadModel model;
+  std::vector<std::unique_ptr<PreparedFace>> prepared;
+  std::unique_ptr<CadProjector> projector;
+};
+
+OcctPathData& OcctPath(int kind) {
+  static OcctPathData* data[2] = {nullptr, nullptr};
+  if (data[kind]) return *data[kind];
+  const BenchData& d = Data();
+  data[kind] = new OcctPathData;
+  OcctPathData& o = *data[kind];
+  o.model = d.model;
+  for (size_t k = 0; k < o.model.faces.size(); ++k) {
+    Face& face = o.model.faces[k];
+    if (!face.surface || d.occt[k].IsNull()) continue;
+    Handle(Geom_Surface) surface(d.occt[k].get());
+    if (kind == 1) surface = new Geom_OffsetSurface(d.occt[k], 0.0, /*isNotCheckC0=*/true);
+    face.occt_surface.emplace(surface);
+    face.surface.reset();
+  }
+  for (const Face& face : o.model.faces) o.prepared.push_back(std::make_unique<PreparedFace>(face));
+  Status status;
+  o.projector = CadProjector::Build(o.model, ProjectionOptions(), &status);
+  return o;
+}
+
+// Exact projection from the tessellation seed on faces evaluated by OpenCASCADE (Arg 0:
+// B-spline, 1: offset), all cores, on the first 200 k points.
+void BM_ProjectAfterSeedOcctPath(benchmark::State& state) {
+  const BenchData& d = Data();
+  const OcctPathData& o = OcctPath(static_cast<int>(state.range(0)));
+  const size_t n = 200000;
+  std::vector<SurfaceProjection> out(n);
+  const ProjectionOptions options;
+  const double cpu0 = ProcessCpuSeconds();
+  for (auto _ : state) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k != r.end(); ++k) {
+        const ClosestPointHit& hit = d.seeds[k];
+        out[k] = ProjectOntoFace(*o.prepared[hit.face_id - 1], d.points[k], o.projector->SeedUv(hit), options);
+      }
+    });
+  }
+  size_t converged = 0, iterations = 0;
+  for (const SurfaceProjection& p : out) {
+    converged += p.converged;
+    iterations += p.iterations;
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  SetPerCore(state, cpu0, static_cast<double>(state.iterations() * n));
+  state.counters["converged_%"] = 100.0 * converged / out.size();
+  state.counters["mean_iter"] = static_cast<double>(iterations) / out.size();
+}
+BENCHMARK(BM_ProjectAfterSeedOcctPath)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// CadProjector::ProjectBatch on those faces (seed query, projection, neighbour fallback), with
+// the largest difference of the distances from the NURBS path's on the same points.
+void BM_ProjectEndToEndOcctPath(benchmark::State& state) {
+  const BenchData& d = Data();
+  const OcctPathData& o = OcctPath(static_cast<int>(state.range(0)));
+  const std::vector<Eigen::Vector3d> points(d.points.begin(), d.points.begin() + 200000);
+  std::vector<SurfaceProjection> out, nurbs;
+  const double cpu0 = ProcessCpuSeconds();
+  for (auto _ : state) o.projector->ProjectBatch(points, kInf, &out);
+  state.SetItemsProcessed(state.iterations() * points.size());
+  SetPerCore(state, cpu0, static_cast<double>(state.iterations() * points.size()));
+  d.projector->ProjectBatch(points, kInf, &nurbs);
+  double max_diff = 0.0;
+  for (size_t k = 0; k < points.size(); ++k)
+    max_diff = std::max(max_diff, std::abs(out[k].signed_distance_mm - nurbs[k].signed_distance_mm));
+  state.counters["max_|d-nurbs|_mm"] = max_diff;
+}
+BENCHMARK(BM_ProjectEndToEndOcctPath)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 // Ours, one thread, on the same subset the OpenCASCADE benchmarks use.
 void BM_ProjectAfterSeedOneThread(benchmark::State& state) {

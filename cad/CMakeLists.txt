@@ -5,8 +5,11 @@ cadinspect_add_library(NAME cad
     cad_reader.cpp
     closest_point.cpp
     mesh_faces.cpp
+    occt_bspline.cpp
+    occt_exact_nurbs.cpp
     occt_face.cpp
     occt_reader.cpp
+    occt_surface.cpp
     occt_uv_map.cpp
     tessellation.cpp
     mesh.cpp
@@ -15,6 +18,7 @@ cadinspect_add_library(NAME cad
     mesh_io_write.cpp
     model_cache.cpp
     nurbs_surface.cpp
+    prepared_face.cpp
     projection.cpp
     trim_region.cpp
     primitive_fit.cpp

@@ -34,4 +34,38 @@ bool FromString(const std::string& text, SurfaceType* type) {
   return false;
 }
 
+SurfaceDerivatives Face::SurfaceDerivativesAt(double u, double v, int order) const {
+  if (surface) return surface->Derivatives(u, v, order);
+  if (occt_surface) return occt_surface->Derivatives(u, v, order);
+  return {};
+}
+
+const char* ToString(FaceEvaluation evaluation) {
+  switch (evaluation) {
+    case FaceEvaluation::kNurbs: return "nurbs";
+    case FaceEvaluation::kOpenCascade: return "opencascade";
+    case FaceEvaluation::kMesh: return "mesh";
+    case FaceEvaluation::kUnsupported: return "unsupported";
+  }
+  return "unsupported";
+}
+
+bool FromString(const std::string& text, FaceEvaluation* evaluation) {
+  for (FaceEvaluation e : {FaceEvaluation::kNurbs, FaceEvaluation::kOpenCascade,
+                           FaceEvaluation::kMesh, FaceEvaluation::kUnsupported}) {
+    if (text == ToString(e)) {
+      *evaluation = e;
+      return true;
+    }
+  }
+  return false;
+}
+
+FaceEvaluation EvaluationOf(const Face& face) {
+  if (!face.unsupported_reason.empty()) return FaceEvaluation::kUnsupported;
+  if (face.surface) return FaceEvaluation::kNurbs;
+  if (face.occt_surface) return FaceEvaluation::kOpenCascade;
+  return FaceEvaluation::kMesh;
+}
+
 }  // namespace cadinspect

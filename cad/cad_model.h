@@ -10,6 +10,7 @@
 
 #include "cad/mesh.h"
 #include "cad/nurbs_surface.h"
+#include "cad/occt_surface.h"
 
 namespace cadinspect {
 
@@ -40,8 +41,13 @@ struct Face {
   Eigen::AlignedBox3d bbox;
   // True when the outward (out of material) normal is -(su x sv).
   bool reversed = false;
-  // The exact surface; empty for STL regions and for faces that could not be converted.
+  // The exact surface as NURBS; empty for STL regions, for faces evaluated by OpenCASCADE and
+  // for faces that could not be read.
   std::optional<NurbsSurface> surface;
+  // The exact surface of a face that has no exact NURBS form, evaluated by OpenCASCADE itself
+  // (trims and tessellation (u, v) are then that surface's parameters); set only when surface
+  // is empty.
+  std::optional<OcctSurface> occt_surface;
   // Why the face has no surface or cannot be inspected (empty when fine).
   std::string unsupported_reason;
   // Parametric box of the trimmed face.
@@ -51,7 +57,23 @@ struct Face {
   std::optional<Primitive> primitive;
 
   double OutwardSign() const { return reversed ? -1.0 : 1.0; }
+  // True when the face has an exact surface (NURBS or OpenCASCADE's).
+  bool has_exact_surface() const { return surface.has_value() || occt_surface.has_value(); }
+  // Point and derivatives (order 0, 1 or 2) of the exact surface at (u, v); zeros when there
+  // is none.
+  SurfaceDerivatives SurfaceDerivativesAt(double u, double v, int order = 2) const;
 };
+
+// How a face's geometry is measured.
+enum class FaceEvaluation {
+  kNurbs,        // exact NURBS, our evaluator
+  kOpenCascade,  // exact, OpenCASCADE's evaluation of the file's surface (slower)
+  kMesh,         // the tessellation only (faces of STL/PLY/OBJ meshes)
+  kUnsupported,  // not measurable: unsupported_reason says why
+};
+const char* ToString(FaceEvaluation evaluation);  // "nurbs", "opencascade", "mesh", "unsupported"
+bool FromString(const std::string& text, FaceEvaluation* evaluation);
+FaceEvaluation EvaluationOf(const Face& face);
 
 struct CadModel {
   std::string path;        // file it was read from

@@ -56,7 +56,13 @@ bool FromString(const std::string& text, CadReadTermination* termination) {
 std::string CadReadSummary::BriefReport() const {
   std::ostringstream s;
   s << "CAD read " << ToString(termination) << ": " << format << ", " << num_faces << " faces";
-  if (unsupported_faces > 0) s << " (" << unsupported_faces << " unsupported)";
+  if (unsupported_faces > 0 || opencascade_faces > 0) {
+    s << " (";
+    if (unsupported_faces > 0) s << unsupported_faces << " unsupported";
+    if (unsupported_faces > 0 && opencascade_faces > 0) s << ", ";
+    if (opencascade_faces > 0) s << opencascade_faces << " evaluated by OpenCASCADE";
+    s << ")";
+  }
   s << ", " << num_triangles << " triangles";
   if (chord_tolerance_mm > 0.0) s << " (chord " << chord_tolerance_mm << " mm)";
   s << ", " << read_seconds + tessellate_seconds + convert_seconds << " s";
@@ -72,6 +78,7 @@ std::string CadReadSummary::FullReport() const {
     << "format: " << format << "\n"
     << "faces: " << num_faces << "\n"
     << "unsupported_faces: " << unsupported_faces << "\n"
+    << "opencascade_faces: " << opencascade_faces << "\n"
     << "triangles: " << num_triangles << "\n"
     << "chord_tolerance_mm: " << chord_tolerance_mm << "\n"
     << "read_seconds: " << read_seconds << "\n"

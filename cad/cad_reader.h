@@ -47,13 +47,15 @@ struct CadReadSummary {
   int num_faces = 0;
   std::vector<std::string> warnings;  // e.g. "face 12 (IGES DE 245): surface could not be converted to NURBS"
   int unsupported_faces = 0;
+  int opencascade_faces = 0;          // measured through OpenCASCADE's evaluation (no exact NURBS)
   double chord_tolerance_mm = 0.0;    // tessellation deflection used (0 for a read mesh)
   size_t num_triangles = 0;
   double read_seconds = 0.0;          // parsing and transfer (IGES/STEP) or mesh reading
   double tessellate_seconds = 0.0;    // meshing (IGES/STEP) or region growing (meshes)
   double convert_seconds = 0.0;       // faces to NURBS, trims, areas (IGES/STEP)
   bool from_cache = false;            // loaded from CadReadOptions::cache_dir (read_seconds: the load)
-  // One line: termination, format, faces, unsupported, triangles, seconds.
+  // One line: termination, format, faces, unsupported and OpenCASCADE-evaluated faces,
+  // triangles, seconds.
   std::string BriefReport() const;
   // Every figure and every warning, one per line.
   std::string FullReport() const;

@@ -17,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'C', 'A', 'D', 'I', 'M', 'D', 'L', '\n'};
-constexpr uint32_t kFormatVersion = 1;  // bump when the layout below or the reader's output changes
+constexpr uint32_t kFormatVersion = 2;  // bump when the layout below or the reader's output changes
 constexpr const char* kExtension = ".cadmodel";
 
 // 64-bit hash over 8-byte words (multiply-xor, splitmix64 finaliser): a cache key, not a
@@ -142,6 +142,9 @@ void PutFace(const Face& f, Writer* w) {
     w->PutArray(s.control_points());
     w->PutArray(s.weights());
   }
+  // OpenCASCADE's own binary record of the surface: read back, it evaluates bit for bit alike.
+  w->Put<uint8_t>(f.occt_surface.has_value());
+  if (f.occt_surface) w->PutText(f.occt_surface->Serialize());
   w->PutText(f.unsupported_reason);
   w->Put(Eigen::Vector2d(f.uv_domain.min()));
   w->Put(Eigen::Vector2d(f.uv_domain.max()));
@@ -179,6 +182,12 @@ bool GetFace(Reader* r, Face* f) {
     f->surface.emplace(degree_u, degree_v, std::move(knots_u), std::move(knots_v), num_u, num_v,
                        std::move(points), std::move(weights));
     if (!f->surface->Check(nullptr)) return false;
+  }
+  if (r->Get<uint8_t>() != 0) {
+    const std::string bytes = r->GetText();
+    if (!r->ok()) return false;
+    f->occt_surface = OcctSurface::Deserialize(bytes, nullptr);
+    if (!f->occt_surface) return false;
   }
   f->unsupported_reason = r->GetText();
   const auto uv_min = r->Get<Eigen::Vector2d>();
@@ -288,6 +297,7 @@ bool LoadCachedCadModel(const std::string& dir, uint64_t key, CadModel* model, C
   s.format = r.GetText();
   s.num_faces = r.Get<int>();
   s.unsupported_faces = r.Get<int>();
+  s.opencascade_faces = r.Get<int>();
   s.chord_tolerance_mm = r.Get<double>();
   s.num_triangles = r.Get<uint64_t>();
   const auto warnings = r.Get<uint64_t>();
@@ -318,6 +328,7 @@ Status SaveCachedCadModel(const std::string& dir, uint64_t key, const CadModel& 
   w.PutText(summary.format);
   w.Put(summary.num_faces);
   w.Put(summary.unsupported_faces);
+  w.Put(summary.opencascade_faces);
   w.Put(summary.chord_tolerance_mm);
   w.Put<uint64_t>(summary.num_triangles);
   w.Put<uint64_t>(summary.warnings.size());

@@ -9,10 +9,8 @@
 #include <GCPnts_TangentialDeflection.hxx>
 #include <GProp_GProps.hxx>
 #include <Geom2d_Curve.hxx>
-#include <GeomConvert.hxx>
-#include <GeomConvert_ApproxSurface.hxx>
-#include <Geom_BSplineSurface.hxx>
-#include <Geom_RectangularTrimmedSurface.hxx>
+#include <GeomAdaptor_Surface.hxx>
+#include <Geom_OffsetSurface.hxx>
 #include <Geom_Surface.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp_Explorer.hxx>
@@ -25,15 +23,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "cad/occt_exact_nurbs.h"
+
 namespace cadinspect {
 namespace {
 
-// Faces whose surface OpenCASCADE cannot convert exactly (offset, "other") are approximated
-// to this 3D tolerance, mm: 10 nm, two orders below the finest tolerance a part is checked to.
-constexpr double kApproximationToleranceMm = 1e-5;
-// A parameter-map error above this (mm) is reported: the map is then no longer exact to the
-// evaluator's precision and projection seeds/trims lose that much.
-constexpr double kUvMapWarnMm = 1e-7;
+// Points per direction of the grid on which a surface left to OpenCASCADE must evaluate.
+constexpr int kEvaluationGrid = 5;
 // Samples per degenerate edge (a pole): its 3D length is zero, so only its uv matters.
 constexpr int kDegenerateEdgeSamples = 8;
 // Angular deflection of the trimming-loop sampling, radians (about 3 degrees).
@@ -58,129 +54,7 @@ SurfaceType TypeOf(GeomAbs_SurfaceType type) {
   }
 }
 
-NurbsSurface ToNurbs(const Geom_BSplineSurface& b) {
-  const int nu = b.NbUPoles(), nv = b.NbVPoles();
-  const TColStd_Array1OfReal& ku = b.UKnotSequence();
-  const TColStd_Array1OfReal& kv = b.VKnotSequence();
-  std::vector<double> knots_u(ku.begin(), ku.end()), knots_v(kv.begin(), kv.end());
-  const TColgp_Array2OfPnt& poles = b.Poles();
-  const TColStd_Array2OfReal* weights = b.Weights();
-  std::vector<Eigen::Vector3d> cps(static_cast<size_t>(nu) * nv);
-  std::vector<double> w(cps.size(), 1.0);
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      const size_t k = static_cast<size_t>(i) * nv + j;
-      cps[k] = ToEigen(poles(poles.LowerRow() + i, poles.LowerCol() + j));
-      if (weights) w[k] = (*weights)(weights->LowerRow() + i, weights->LowerCol() + j);
-    }
-  }
-  return NurbsSurface(b.UDegree(), b.VDegree(), std::move(knots_u), std::move(knots_v), nu, nv,
-                      std::move(cps), std::move(w));
-}
-
-// Non-periodic with clamped knot vectors (end knots of multiplicity degree + 1), the form
-// cad/nurbs_surface.h documents. SetNotPeriodic leaves unclamped ends; Segment on the own
-// bounds clamps them without changing the parameters.
-void MakeClamped(const Handle(Geom_BSplineSurface)& b) {
-  if (b->IsUPeriodic()) b->SetUNotPeriodic();
-  if (b->IsVPeriodic()) b->SetVNotPeriodic();
-  const TColStd_Array1OfReal& ku = b->UKnotSequence();
-  const TColStd_Array1OfReal& kv = b->VKnotSequence();
-  const bool clamped = ku(ku.Lower()) == ku(ku.Lower() + b->UDegree()) &&
-                       ku(ku.Upper()) == ku(ku.Upper() - b->UDegree()) &&
-                       kv(kv.Lower()) == kv(kv.Lower() + b->VDegree()) &&
-                       kv(kv.Upper()) == kv(kv.Upper() - b->VDegree());
-  if (clamped) return;
-  double u1, u2, v1, v2;
-  b->Bounds(u1, u2, v1, v2);
-  b->Segment(u1, u2, v1, v2);
-}
-
-// Trimming or segmenting a periodic surface may move the range by whole periods
-// (u1 = -1 comes back as 2 pi - 1); shift the knots back so that the NURBS parameters are the
-// face's own (those of its pcurves and tessellation).
-void AlignPeriods(const Geom_Surface& surf, double u1, double v1,
-                  const Handle(Geom_BSplineSurface)& b) {
-  double bu1, bu2, bv1, bv2;
-  b->Bounds(bu1, bu2, bv1, bv2);
-  for (const bool along_u : {true, false}) {
-    const bool periodic = along_u ? surf.IsUPeriodic() : surf.IsVPeriodic();
-    if (!periodic) continue;
-    const double period = along_u ? surf.UPeriod() : surf.VPeriod();
-    const double shift = along_u ? u1 - bu1 : v1 - bv1;
-    const double periods = shift / period;
-    if (std::abs(shift) < 1e-12 * period || std::abs(periods - std::round(periods)) > 1e-6)
-      continue;
-    TColStd_Array1OfReal knots = along_u ? b->UKnots() : b->VKnots();
-    for (double& k : knots) k += std::round(periods) * period;
-    if (along_u) b->SetUKnots(knots);
-    else b->SetVKnots(knots);
-  }
-}
-
-// The face's surface as a non-periodic B-spline; *native when it already was one (the
-// parameters are then the same), *approximated when only an approximation exists.
-Handle(Geom_BSplineSurface) ConvertSurface(const Handle(Geom_Surface)& surf, GeomAbs_SurfaceType type,
-                                           double u1, double u2, double v1, double v2, bool* native,
-                                           double* approx_error, std::string* reason) {
-  *native = false;
-  *approx_error = 0.0;
-  Handle(Geom_Surface) basis = surf;
-  while (auto trimmed = Handle(Geom_RectangularTrimmedSurface)::DownCast(basis))
-    basis = trimmed->BasisSurface();
-  if (auto bs = Handle(Geom_BSplineSurface)::DownCast(basis)) {
-    auto copy = Handle(Geom_BSplineSurface)::DownCast(bs->Copy());
-    double a, b, c, d;
-    copy->Bounds(a, b, c, d);
-    const double eps = 1e-9 * std::max({1.0, b - a, d - c});
-    const bool u_inside = u1 >= a - eps && u2 <= b + eps;
-    const bool v_inside = v1 >= c - eps && v2 <= d + eps;
-    if (!u_inside || !v_inside) {
-      // A periodic surface used beyond its first period: cut the face's own range out.
-      copy->Segment(u1, u2, v1, v2);
-      MakeClamped(copy);
-      AlignPeriods(*basis, u1, v1, copy);
-    }
-    MakeClamped(copy);
-    *native = true;
-    return copy;
-  }
-  // Bounds a rounding error off a period boundary (-1e-16 .. 2 pi) would wrap around.
-  const auto snap = [](bool periodic, double period, double* lo, double* hi) {
-    if (!periodic) return;
-    const double eps = 1e-9 * period;
-    const double k = std::round(*lo / period);
-    if (std::abs(*lo - k * period) < eps) *lo = k * period;
-    if (*hi - *lo > period - eps) *hi = *lo + period;
-  };
-  snap(surf->IsUPeriodic(), surf->IsUPeriodic() ? surf->UPeriod() : 0.0, &u1, &u2);
-  snap(surf->IsVPeriodic(), surf->IsVPeriodic() ? surf->VPeriod() : 0.0, &v1, &v2);
-  Handle(Geom_Surface) trimmed = new Geom_RectangularTrimmedSurface(surf, u1, u2, v1, v2);
-  Handle(Geom_BSplineSurface) result;
-  try {
-    result = GeomConvert::SurfaceToBSplineSurface(trimmed);
-  } catch (const Standard_Failure&) {
-    result.Nullify();
-  }
-  const bool exact_kind = type != GeomAbs_OffsetSurface && type != GeomAbs_OtherSurface;
-  if (result.IsNull() || !exact_kind) {
-    // GeomConvert approximates offsets itself (to 1e-4); approximate ourselves to a known bound.
-    GeomConvert_ApproxSurface approx(trimmed, kApproximationToleranceMm, GeomAbs_C2, GeomAbs_C2,
-                                     9, 9, 200, 1);
-    if (!approx.HasResult() || approx.MaxError() > 10.0 * kApproximationToleranceMm) {
-      *reason = "surface (" + std::string(surf->DynamicType()->Name()) +
-                ") cannot be converted to NURBS";
-      return nullptr;
-    }
-    result = approx.Surface();
-    *approx_error = std::max(approx.MaxError(), 1e-300);
-  }
-  MakeClamped(result);
-  AlignPeriods(*surf, u1, v1, result);
-  return result;
-}
-
-std::optional<Primitive> PrimitiveOf(const BRepAdaptor_Surface& a, double outward_sign) {
+std::optional<Primitive> PrimitiveOf(const Adaptor3d_Surface& a, double outward_sign) {
   Primitive p;
   switch (a.GetType()) {
     case GeomAbs_Plane: {
@@ -251,6 +125,24 @@ std::vector<Eigen::Vector2d> SampleWire(const TopoDS_Wire& wire, const TopoDS_Fa
   return loop;
 }
 
+// Empty when OpenCASCADE evaluates surface (point and first derivatives) on a grid over the
+// face's range, else why not.
+std::string WhyNotEvaluable(const Geom_Surface& surface, double u1, double u2, double v1, double v2) {
+  try {
+    for (int i = 0; i < kEvaluationGrid; ++i) {
+      for (int j = 0; j < kEvaluationGrid; ++j) {
+        gp_Pnt p;
+        gp_Vec su, sv;
+        surface.D1(u1 + (u2 - u1) * i / (kEvaluationGrid - 1), v1 + (v2 - v1) * j / (kEvaluationGrid - 1), p, su, sv);
+        if (!(std::isfinite(p.X()) && std::isfinite(p.Y()) && std::isfinite(p.Z()))) return "not finite";
+      }
+    }
+  } catch (const Standard_Failure& e) {
+    return e.GetMessageString();
+  }
+  return "";
+}
+
 }  // namespace
 
 void ConvertFace(const TopoDS_Face& face, double trim_chord_mm, Face* out, UvMap* uv_map,
@@ -258,9 +150,19 @@ void ConvertFace(const TopoDS_Face& face, double trim_chord_mm, Face* out, UvMap
   *uv_map = UvMap{};
   out->reversed = face.Orientation() == TopAbs_REVERSED;
   try {
+    const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
     const BRepAdaptor_Surface adaptor(face, /*restriction=*/false);
-    out->type = TypeOf(adaptor.GetType());
-    out->primitive = PrimitiveOf(adaptor, out->OutwardSign());
+    const Handle(Geom_Surface) canonical = surface.IsNull() ? surface : CanonicalSurface(surface);
+    if (!surface.IsNull() && surface->IsKind(STANDARD_TYPE(Geom_OffsetSurface)) &&
+        !canonical->IsKind(STANDARD_TYPE(Geom_OffsetSurface))) {
+      // An offset plane, cylinder, ... is that surface: type and primitive as such.
+      const GeomAdaptor_Surface equivalent(canonical);
+      out->type = TypeOf(equivalent.GetType());
+      out->primitive = PrimitiveOf(equivalent, out->OutwardSign());
+    } else {
+      out->type = TypeOf(adaptor.GetType());
+      out->primitive = PrimitiveOf(adaptor, out->OutwardSign());
+    }
 
     GProp_GProps props;
     BRepGProp::SurfaceProperties(face, props);
@@ -268,49 +170,22 @@ void ConvertFace(const TopoDS_Face& face, double trim_chord_mm, Face* out, UvMap
 
     double u1, u2, v1, v2;
     BRepTools::UVBounds(face, u1, u2, v1, v2);
-    const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
     if (surface.IsNull()) {
       out->unsupported_reason = "face has no surface";
     } else if (!(u2 > u1 && v2 > v1)) {
       out->unsupported_reason = "face has an empty parametric range";
     } else {
-      bool native = false;
-      double approx_error = 0.0;
-      std::string reason;
-      const Handle(Geom_BSplineSurface) bspline =
-          ConvertSurface(surface, adaptor.GetType(), u1, u2, v1, v2, &native, &approx_error, &reason);
-      if (bspline.IsNull()) {
-        out->unsupported_reason = reason;
+      NurbsSurface nurbs;
+      std::string why_not_nurbs;
+      if (ToExactNurbs(surface, u1, u2, v1, v2, &nurbs, uv_map, &why_not_nurbs)) {
+        out->surface = std::move(nurbs);
+      } else if (const std::string why = WhyNotEvaluable(*surface, u1, u2, v1, v2); why.empty()) {
+        *uv_map = UvMap{};
+        out->occt_surface.emplace(surface);
+        warnings->push_back("evaluated by OpenCASCADE (slower): " + why_not_nurbs);
       } else {
-        NurbsSurface nurbs = ToNurbs(*bspline);
-        std::string error;
-        if (!nurbs.Check(&error)) {
-          out->unsupported_reason = "converted NURBS is invalid: " + error;
-        } else {
-          out->surface = std::move(nurbs);
-          if (approx_error > 0.0) {
-            std::ostringstream w;
-            w << surface->DynamicType()->Name()
-              << " has no exact NURBS form; approximated within " << approx_error << " mm";
-            warnings->push_back(w.str());
-          }
-          if (!native) {
-            double map_error = 0.0;
-            const double tolerance = std::max(kUvMapWarnMm, 10.0 * approx_error);
-            const GeomAbs_SurfaceType type = adaptor.GetType();
-            const bool circular_u = type == GeomAbs_Cylinder || type == GeomAbs_Cone ||
-                                    type == GeomAbs_Sphere || type == GeomAbs_Torus ||
-                                    type == GeomAbs_SurfaceOfRevolution;
-            const bool circular_v = type == GeomAbs_Sphere || type == GeomAbs_Torus;
-            *uv_map = ChooseUvMap(*surface, *bspline, circular_u, circular_v, u1, u2, v1, v2,
-                                  tolerance, &map_error);
-            if (map_error > tolerance) {
-              std::ostringstream w;
-              w << "parameter map to the NURBS is off by " << map_error << " mm";
-              warnings->push_back(w.str());
-            }
-          }
-        }
+        out->unsupported_reason = "OpenCASCADE cannot evaluate its " + std::string(surface->DynamicType()->Name()) +
+                                  ": " + why;
       }
     }
 
@@ -332,6 +207,7 @@ void ConvertFace(const TopoDS_Face& face, double trim_chord_mm, Face* out, UvMap
     if (out->trim_loops_uv.empty()) warnings->push_back("no trimming loop");
   } catch (const Standard_Failure& e) {
     out->surface.reset();
+    out->occt_surface.reset();
     out->unsupported_reason =
         std::string("OpenCASCADE failed on the face: ") + e.GetMessageString();
   }

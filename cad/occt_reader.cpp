@@ -182,6 +182,7 @@ Status BuildModel(const TopoDS_Shape& shape, const std::vector<FaceSource>& sour
     const std::string label = FaceLabel(face, model->format);
     for (const std::string& w : warnings[static_cast<size_t>(face.id - 1)])
       s->warnings.push_back(label + ": " + w);
+    if (face.occt_surface) ++s->opencascade_faces;
     if (!face.unsupported_reason.empty()) {
       ++s->unsupported_faces;
       s->warnings.push_back(label + ": unsupported: " + face.unsupported_reason);

@@ -10,23 +10,21 @@ class Geom_BSplineSurface;
 namespace cadinspect {
 
 // Maps (u, v) of a face's OpenCASCADE surface to (u, v) of its NURBS. The two differ where a
-// circle became a rational quadratic B-spline (cylinder, cone, sphere, torus, revolution): the
-// conversion keeps the parameter at the knots (angles) but not between them. The conversions
-// are tensor products, so the map is separable, u' = f(u), v' = g(v). Per direction it is
-// - identity (planes, linear directions, B-spline and Bezier faces);
+// circle or ellipse became a rational quadratic B-spline (cylinder, cone, sphere, torus,
+// revolution, extrusion of a conic): the conversion keeps the parameter at the knots (angles)
+// but not between them. The conversions are tensor products, so the map is separable,
+// u' = f(u), v' = g(v). Per direction it is
+// - identity (planes, linear directions, B-spline and Bezier faces, polynomial curves);
 // - half-angle: on a span [a0, a1] of half-width h the rational arc with middle weight cos h
 //   reaches angle a at t = (1 + tan((a - a_mid) / 2) / tan(h / 2)) / 2, u' = a0 + t (a1 - a0)
-//   (exact, closed form);
-// - sampled: for anything else, f solved by Newton on the NURBS at kSamplesPerSpan + 1 points
-//   per knot span and interpolated by cubics inside each span (about 1e-6 relative).
+//   (exact, closed form).
+// A conversion that neither reproduces is not used (the face is evaluated by OpenCASCADE).
 class UvMap {
  public:
-  static constexpr int kSamplesPerSpan = 64;
   struct Table {
-    enum class Kind { kIdentity, kHalfAngle, kSampled };
+    enum class Kind { kIdentity, kHalfAngle };
     Kind kind = Kind::kIdentity;
-    std::vector<double> knots;  // distinct knots of the direction inside the domain
-    std::vector<double> to;     // kSampled: kSamplesPerSpan + 1 values per span
+    std::vector<double> knots;  // kHalfAngle: distinct knots of the direction
     double Map(double x) const;
   };
 
@@ -38,17 +36,24 @@ class UvMap {
   }
   Table& u() { return u_; }
   Table& v() { return v_; }
+  const Table& u() const { return u_; }
+  const Table& v() const { return v_; }
 
  private:
   Table u_, v_;
 };
 
-// The map of a surface converted to b (not a native B-spline, whose map is the identity):
-// half-angle in the directions flagged circular when it reproduces s within tolerance_mm on a
-// grid over [u1, u2] x [v1, v2], sampled otherwise (the better of the two is returned).
-// *error_mm: the largest distance |s(u, v) - b(map(u, v))| on that grid.
+// The map of a surface s converted to b: of the four identity / half-angle combinations, the
+// one expected for s's kind first (half-angle where circular_u / circular_v), the others only
+// when it does not reproduce s within tolerance_mm; the first that does, else the closest.
+// *error_mm: the largest distance |s(u, v) - b(map(u, v))| on a 7 x 7 grid over
+// [u1, u2] x [v1, v2].
 UvMap ChooseUvMap(const Geom_Surface& s, const Geom_BSplineSurface& b, bool circular_u,
                   bool circular_v, double u1, double u2, double v1, double v2, double tolerance_mm,
                   double* error_mm);
+
+// The largest distance between s and b at mapped parameters over that grid, mm.
+double MapError(const Geom_Surface& s, const Geom_BSplineSurface& b, const UvMap& map, double u1,
+                double u2, double v1, double v2);
 
 }  // namespace cadinspect

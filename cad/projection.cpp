@@ -24,10 +24,12 @@ double Wrap(double x, double lo, double hi) {
 // Outward unit normal at a foot point; where su x sv vanishes (pole, apex) the normal of a
 // point moved 1e-6 of the domain towards its centre stands in for the limit normal.
 // diff: ComputeDifferential of the derivatives at uv.
-Eigen::Vector3d OutwardNormal(const PreparedFace& pf, SurfaceDifferential diff, const Eigen::Vector2d& uv) {
+template <class Surface>
+Eigen::Vector3d OutwardNormal(const PreparedFace& pf, const Surface& s, SurfaceDifferential diff,
+                              const Eigen::Vector2d& uv) {
   if (!diff.regular) {
     const Eigen::Vector2d nudged = uv + 1e-6 * (pf.domain().center() - uv);
-    diff = ComputeDifferential(pf.face().surface->Derivatives(nudged.x(), nudged.y(), 1));
+    diff = ComputeDifferential(s.Derivatives(nudged.x(), nudged.y(), 1));
   }
   return pf.face().OutwardSign() * diff.normal;
 }
@@ -66,11 +68,11 @@ Eigen::Vector2d SolveStep(const Eigen::Matrix2d& hessian, const Eigen::Matrix2d&
 
 // Slides along the trimming polyline to the point of least 3D distance to p (1D Newton per
 // edge in the edge parameter t, moving on to the neighbouring edge at an end).
-void ProjectOntoBoundary(const PreparedFace& pf, const Eigen::Vector3d& p, const Eigen::Vector2d& uv,
-                         const Eigen::Vector2d& scale, const ProjectionOptions& options,
-                         SurfaceProjection* out) {
+template <class Surface>
+void ProjectOntoBoundary(const PreparedFace& pf, const Surface& s, const Eigen::Vector3d& p,
+                         const Eigen::Vector2d& uv, const Eigen::Vector2d& scale,
+                         const ProjectionOptions& options, SurfaceProjection* out) {
   const TrimRegion& trim = pf.trim();
-  const NurbsSurface& s = *pf.face().surface;
   const TrimRegion::BoundaryPoint start = trim.ClosestBoundaryPoint(uv, scale);
   if (start.edge < 0) return;
   int e = start.edge, came_from = 0;  // +1: entered at t = 1 from the next edge, -1: at t = 0
@@ -124,7 +126,7 @@ void ProjectOntoBoundary(const PreparedFace& pf, const Eigen::Vector3d& p, const
     }
   }
   d = s.Derivatives(x.x(), x.y(), 1);
-  SetFoot(pf, p, x, d.p, OutwardNormal(pf, ComputeDifferential(d), x), out);
+  SetFoot(pf, p, x, d.p, OutwardNormal(pf, s, ComputeDifferential(d), x), out);
   out->on_boundary = true;
   out->converged = converged;
   out->exact = converged;
@@ -144,9 +146,9 @@ struct NewtonResult {
 
 // Newton on f(u, v) = |s(u, v) - p|^2 from uv_seed, clamped to the domain (wrapped where
 // periodic), with halving of uphill steps (paper §5.1 uses the Gauss-Newton part only).
-NewtonResult RunNewton(const PreparedFace& pf, const Eigen::Vector3d& p, const Eigen::Vector2d& uv_seed,
-                       const ProjectionOptions& options) {
-  const NurbsSurface& s = *pf.face().surface;
+template <class Surface>
+NewtonResult RunNewton(const PreparedFace& pf, const Surface& s, const Eigen::Vector3d& p,
+                       const Eigen::Vector2d& uv_seed, const ProjectionOptions& options) {
   const Eigen::Vector2d lo = pf.domain().min(), hi = pf.domain().max();
   const bool periodic[2] = {pf.periodic_u(), pf.periodic_v()};
   auto fit = [&](Eigen::Vector2d uv) {
@@ -230,7 +232,9 @@ NewtonResult RunNewton(const PreparedFace& pf, const Eigen::Vector3d& p, const E
 // Restart seed after Newton stopped on a degenerate point (a sphere's pole, a cone's apex):
 // there the collapsed parameter has no effect, so sample it (32 values) at 1e-3 of the other
 // parameter's range inside the domain and keep the sample nearest to p.
-Eigen::Vector2d PoleSeed(const PreparedFace& pf, const Eigen::Vector3d& p, const NewtonResult& stalled) {
+template <class Surface>
+Eigen::Vector2d PoleSeed(const PreparedFace& pf, const Surface& s, const Eigen::Vector3d& p,
+                         const NewtonResult& stalled) {
   const int k = stalled.d.su.squaredNorm() < stalled.d.sv.squaredNorm() ? 0 : 1;  // collapsed one
   const int o = 1 - k;
   const Eigen::Vector2d lo = pf.domain().min(), hi = pf.domain().max();
@@ -242,7 +246,7 @@ Eigen::Vector2d PoleSeed(const PreparedFace& pf, const Eigen::Vector3d& p, const
   constexpr int kSamples = 32;
   for (int i = 0; i <= kSamples; ++i) {
     uv[k] = lo[k] + (hi[k] - lo[k]) * i / kSamples;
-    const double d2 = (pf.face().surface->Evaluate(uv.x(), uv.y()) - p).squaredNorm();
+    const double d2 = (s.Evaluate(uv.x(), uv.y()) - p).squaredNorm();
     if (d2 < best_d2) {
       best_d2 = d2;
       best = uv;
@@ -252,7 +256,8 @@ Eigen::Vector2d PoleSeed(const PreparedFace& pf, const Eigen::Vector3d& p, const
 }
 
 // Best point of a 17 x 17 parameter grid: the restart seed when Newton fails to converge.
-Eigen::Vector2d GridSeed(const PreparedFace& pf, const Eigen::Vector3d& p) {
+template <class Surface>
+Eigen::Vector2d GridSeed(const PreparedFace& pf, const Surface& s, const Eigen::Vector3d& p) {
   constexpr int kCells = 16;
   const Eigen::Vector2d lo = pf.domain().min(), size = pf.domain().sizes();
   Eigen::Vector2d best = pf.domain().center();
@@ -260,7 +265,7 @@ Eigen::Vector2d GridSeed(const PreparedFace& pf, const Eigen::Vector3d& p) {
   for (int i = 0; i <= kCells; ++i) {
     for (int j = 0; j <= kCells; ++j) {
       const Eigen::Vector2d uv = lo + Eigen::Vector2d(size.x() * i / kCells, size.y() * j / kCells);
-      const double d2 = (pf.face().surface->Evaluate(uv.x(), uv.y()) - p).squaredNorm();
+      const double d2 = (s.Evaluate(uv.x(), uv.y()) - p).squaredNorm();
       if (d2 < best_d2) {
         best_d2 = d2;
         best = uv;
@@ -268,6 +273,42 @@ Eigen::Vector2d GridSeed(const PreparedFace& pf, const Eigen::Vector3d& p) {
     }
   }
   return best;
+}
+
+// ProjectOntoFace on the face's surface s (its NURBS or OpenCASCADE's).
+template <class Surface>
+SurfaceProjection ProjectOntoSurface(const PreparedFace& pf, const Surface& s, const Eigen::Vector3d& p,
+                                     const Eigen::Vector2d& uv_seed, const ProjectionOptions& options) {
+  SurfaceProjection out;
+  NewtonResult newton = RunNewton(pf, s, p, uv_seed, options);
+  SurfaceDifferential diff = ComputeDifferential(newton.d);  // of the result's derivatives
+  if (!newton.converged || !diff.regular) {
+    const Eigen::Vector2d seed = diff.regular ? GridSeed(pf, s, p) : PoleSeed(pf, s, p, newton);
+    NewtonResult restart = RunNewton(pf, s, p, seed, options);
+    restart.iterations += newton.iterations;
+    if (restart.converged && (!newton.converged || restart.distance < newton.distance)) {
+      newton = restart;
+      diff = ComputeDifferential(newton.d);
+    }
+  }
+  const Eigen::Vector2d& uv = newton.uv;
+  const SurfaceDerivatives& d = newton.d;
+  // OpenCASCADE could not evaluate there (an offset surface at a singular point of its basis).
+  if (!uv.allFinite() || !newton.foot.allFinite()) return out;
+  out.iterations = newton.iterations;
+  // 1e-9 of the parameter box: well above the rounding of clamped parameters, far below any
+  // trim feature.
+  const double tolerance_uv = 1e-9 * pf.domain().diagonal().norm();
+  if (!pf.untrimmed() && !pf.trim().Contains(uv, tolerance_uv)) {
+    const Eigen::Vector2d scale(std::max(d.su.norm(), 1e-12), std::max(d.sv.norm(), 1e-12));
+    ProjectOntoBoundary(pf, s, p, uv, scale, options, &out);
+    return out;
+  }
+  SetFoot(pf, p, uv, newton.foot, OutwardNormal(pf, s, diff, uv), &out);
+  out.converged = newton.converged;
+  out.exact = newton.converged;
+  out.on_boundary = newton.bounded;
+  return out;
 }
 
 }  // namespace
@@ -285,37 +326,6 @@ bool ProjectionOptions::Check(std::string* error) const {
   return false;
 }
 
-PreparedFace::PreparedFace(const Face& face) : face_(&face), trim_(face) {
-  if (!face.surface) {
-    domain_ = face.uv_domain;
-    return;
-  }
-  const NurbsSurface& s = *face.surface;
-  const Eigen::AlignedBox2d full(Eigen::Vector2d(s.u_min(), s.v_min()), Eigen::Vector2d(s.u_max(), s.v_max()));
-  domain_ = face.uv_domain.isEmpty() ? full : face.uv_domain.intersection(full);
-  if (domain_.isEmpty()) domain_ = full;
-  // A direction is periodic when the face spans the surface's whole range in it and the
-  // surface closes on itself there (seam points coincide to 1e-9 of the control net's size).
-  Eigen::AlignedBox3d net;
-  for (const Eigen::Vector3d& c : s.control_points()) net.extend(c);
-  const double closure_mm = 1e-9 * (1.0 + net.diagonal().norm());
-  for (int k = 0; k < 2; ++k) {
-    const double range = full.max()[k] - full.min()[k];
-    if (std::abs(domain_.min()[k] - full.min()[k]) > 1e-12 * range ||
-        std::abs(domain_.max()[k] - full.max()[k]) > 1e-12 * range)
-      continue;
-    bool closed = true;
-    for (int i = 0; i <= 4 && closed; ++i) {
-      const double o = full.min()[1 - k] + (full.max()[1 - k] - full.min()[1 - k]) * i / 4.0;
-      const Eigen::Vector3d a = k == 0 ? s.Evaluate(full.min()[0], o) : s.Evaluate(o, full.min()[1]);
-      const Eigen::Vector3d b = k == 0 ? s.Evaluate(full.max()[0], o) : s.Evaluate(o, full.max()[1]);
-      closed = (a - b).norm() <= closure_mm;
-    }
-    periodic_[k] = closed;
-  }
-  untrimmed_ = trim_.is_rectangle() && trim_.bounds().contains(domain_);
-}
-
 SurfaceProjection ProjectOntoFace(const Face& face, const Eigen::Vector3d& p,
                                   const Eigen::Vector2d& uv_seed, const ProjectionOptions& options) {
   return ProjectOntoFace(PreparedFace(face), p, uv_seed, options);
@@ -323,35 +333,10 @@ SurfaceProjection ProjectOntoFace(const Face& face, const Eigen::Vector3d& p,
 
 SurfaceProjection ProjectOntoFace(const PreparedFace& pf, const Eigen::Vector3d& p,
                                   const Eigen::Vector2d& uv_seed, const ProjectionOptions& options) {
-  SurfaceProjection out;
-  if (!pf.face().surface || !p.allFinite()) return out;
-  NewtonResult newton = RunNewton(pf, p, uv_seed, options);
-  SurfaceDifferential diff = ComputeDifferential(newton.d);  // of the result's derivatives
-  if (!newton.converged || !diff.regular) {
-    const Eigen::Vector2d seed = diff.regular ? GridSeed(pf, p) : PoleSeed(pf, p, newton);
-    NewtonResult restart = RunNewton(pf, p, seed, options);
-    restart.iterations += newton.iterations;
-    if (restart.converged && (!newton.converged || restart.distance < newton.distance)) {
-      newton = restart;
-      diff = ComputeDifferential(newton.d);
-    }
-  }
-  const Eigen::Vector2d& uv = newton.uv;
-  const SurfaceDerivatives& d = newton.d;
-  out.iterations = newton.iterations;
-  // 1e-9 of the parameter box: well above the rounding of clamped parameters, far below any
-  // trim feature.
-  const double tolerance_uv = 1e-9 * pf.domain().diagonal().norm();
-  if (!pf.untrimmed() && !pf.trim().Contains(uv, tolerance_uv)) {
-    const Eigen::Vector2d scale(std::max(d.su.norm(), 1e-12), std::max(d.sv.norm(), 1e-12));
-    ProjectOntoBoundary(pf, p, uv, scale, options, &out);
-    return out;
-  }
-  SetFoot(pf, p, uv, newton.foot, OutwardNormal(pf, diff, uv), &out);
-  out.converged = newton.converged;
-  out.exact = newton.converged;
-  out.on_boundary = newton.bounded;
-  return out;
+  if (!p.allFinite()) return {};
+  if (pf.face().surface) return ProjectOntoSurface(pf, *pf.face().surface, p, uv_seed, options);
+  if (pf.face().occt_surface) return ProjectOntoSurface(pf, *pf.face().occt_surface, p, uv_seed, options);
+  return {};
 }
 
 CadProjector::CadProjector(const CadModel& model, const ProjectionOptions& options,
@@ -420,7 +405,7 @@ Eigen::Vector2d CadProjector::SeedUv(const ClosestPointHit& hit) const {
 
 SurfaceProjection CadProjector::ProjectHit(const ClosestPointHit& hit, const Eigen::Vector3d& p) const {
   const PreparedFace& pf = prepared_[hit.face_id - 1];
-  if (pf.face().surface) {
+  if (pf.face().has_exact_surface()) {
     SurfaceProjection exact = ProjectOntoFace(pf, p, SeedUv(hit), options_);
     if (exact.exact) return exact;
   }

@@ -10,7 +10,7 @@
 
 #include "cad/cad_model.h"
 #include "cad/closest_point.h"
-#include "cad/trim_region.h"
+#include "cad/prepared_face.h"
 #include "common/status.h"
 
 namespace cadinspect {
@@ -34,28 +34,6 @@ struct SurfaceProjection {
   bool on_boundary = false;  // the foot point lies on the trimming boundary
   bool exact = false;        // false: fell back to the tessellation (STL face, failed Newton)
   bool found() const { return face_id > 0; }
-};
-
-// A face made ready for repeated projections: its trim accelerator, its parametric box (the
-// face's uv_domain within the surface's domain) and which directions close on themselves
-// (a full cylinder's seam), where Newton wraps instead of clamping. The face must outlive it.
-class PreparedFace {
- public:
-  explicit PreparedFace(const Face& face);
-  const Face& face() const { return *face_; }
-  const TrimRegion& trim() const { return trim_; }
-  const Eigen::AlignedBox2d& domain() const { return domain_; }
-  bool periodic_u() const { return periodic_[0]; }
-  bool periodic_v() const { return periodic_[1]; }
-  // True when the trim is the domain rectangle itself (no point-in-trim test needed).
-  bool untrimmed() const { return untrimmed_; }
-
- private:
-  const Face* face_;
-  TrimRegion trim_;
-  Eigen::AlignedBox2d domain_;
-  bool periodic_[2] = {false, false};
-  bool untrimmed_ = false;
 };
 
 // Projects p onto one face starting from uv_seed: Newton on |r - s(u, v)|^2 with the

@@ -59,7 +59,7 @@ void FindFaceCandidates(const CadProjector& projector, const std::vector<Prepare
     FaceCandidate c;
     c.face_id = hit.face_id;
     bool projected = false;
-    if (face.surface && static_cast<size_t>(hit.face_id) <= prepared.size()) {
+    if (face.has_exact_surface() && static_cast<size_t>(hit.face_id) <= prepared.size()) {
       const SurfaceProjection proj =
           ProjectOntoFace(prepared[hit.face_id - 1], p, projector.SeedUv(hit), options);
       if (proj.found() && proj.exact && proj.foot.allFinite() && proj.normal.allFinite()) {
@@ -69,7 +69,7 @@ void FindFaceCandidates(const CadProjector& projector, const std::vector<Prepare
         c.exact = true;
         projected = true;
         const SurfaceDifferential diff =
-            ComputeDifferential(face.surface->Derivatives(proj.uv.x(), proj.uv.y(), 2));
+            ComputeDifferential(face.SurfaceDerivativesAt(proj.uv.x(), proj.uv.y(), 2));
         if (diff.regular && std::isfinite(diff.mean_curvature) &&
             std::isfinite(diff.gaussian_curvature)) {
           // K does not depend on the normal's side; H changes sign with it.

@@ -37,7 +37,7 @@ void ExpectFaceContract(const Json& j, size_t faces) {
   for (size_t i = 0; i < faces; ++i) {
     const Json& f = j["faces"][i];
     EXPECT_EQ(f["id"], i + 1);
-    for (const char* key : {"type", "area_mm2", "source_id", "name", "bbox_mm"})
+    for (const char* key : {"type", "area_mm2", "source_id", "name", "bbox_mm", "evaluation"})
       EXPECT_TRUE(f.contains(key)) << key;
     EXPECT_GT(f["area_mm2"].get<double>(), 0.0);
   }
@@ -84,12 +84,36 @@ TEST(InfoCad, MeshListsItsRegionsAsFaces) {
   EXPECT_EQ(j["format"], "stl-binary");
 }
 
+// A face with no exact NURBS form is measured through OpenCASCADE: said per face, counted, and
+// the warning says why.
+TEST(InfoCad, SaysWhichFacesOpenCascadeEvaluates) {
+  const std::string path = DataDir() + "/offset.step";
+  ASSERT_TRUE(testing::WriteStep(testing::OffsetBSplineFace(2.0), path));
+  const Json j = InfoJson(path);
+  ExpectFaceContract(j, 1);
+  EXPECT_EQ(j["faces"][0]["evaluation"], "opencascade");
+  EXPECT_EQ(j["opencascade_faces"], 1);
+  EXPECT_EQ(j["unsupported_faces"], 0);
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_THAT(j["warnings"][0].get<std::string>(), HasSubstr("evaluated by OpenCASCADE"));
+  const auto text = testing::RunCommand(testing::CadinspectBinary() + " info " + path);
+  EXPECT_THAT(text.out, HasSubstr("evaluation"));
+  EXPECT_THAT(text.out, HasSubstr("opencascade"));
+}
+
 TEST(InfoCad, RealModelsHaveTheirFaceCounts) {
   const std::string deflector = testing::SharedPath("realdata/occt-deflector-iges/occ22470_DEFLETTORE.igs");
   const std::string nist = testing::SharedPath("realdata/nist-ctc02-step/nist_ctc_02_asme1_rc.stp");
   if (deflector.empty() || nist.empty()) GTEST_SKIP() << "no shared real data";
   ExpectFaceContract(InfoJson(deflector), 18);
   ExpectFaceContract(InfoJson(nist), 664);
+  // The AP242 edition of the same part: every face measurable, each on our NURBS.
+  const std::string ap242 = testing::SharedPath("realdata/nist-pmi-ap242/nist_ctc_02_asme1_ap242-e2.stp");
+  if (ap242.empty()) return;
+  const Json j = InfoJson(ap242);
+  ExpectFaceContract(j, 637);
+  EXPECT_EQ(j["unsupported_faces"], 0);
+  for (const Json& f : j["faces"]) EXPECT_EQ(f["evaluation"], "nurbs") << f["id"];
 }
 
 TEST(InfoCad, TruncatedStepIsExit3NamingTheFile) {

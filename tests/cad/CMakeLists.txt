@@ -14,5 +14,9 @@ cadinspect_add_test(cad mesh_faces_test SOURCES mesh_faces_test.cpp occt_test_sh
 cadinspect_add_test(cad mesh_io_test SOURCES mesh_io_test.cpp DEPS cadinspect::cad)
 cadinspect_add_test(cad cad_reader_test SOURCES cad_reader_test.cpp occt_test_shapes.cpp
   DEPS cadinspect::cad cadinspect_occt)
-cadinspect_add_test(cad model_cache_test SOURCES model_cache_test.cpp DEPS cadinspect::cad)
+cadinspect_add_test(cad model_cache_test SOURCES model_cache_test.cpp occt_test_shapes.cpp
+  DEPS cadinspect::cad cadinspect_occt)
 cadinspect_add_test(cad occt_uv_map_test SOURCES occt_uv_map_test.cpp DEPS cadinspect::cad cadinspect_occt)
+cadinspect_add_test(cad occt_face_test SOURCES occt_face_test.cpp DEPS cadinspect::cad cadinspect_occt)
+cadinspect_add_test(cad occt_bspline_test SOURCES occt_bspline_test.cpp DEPS cadinspect::cad cadinspect_occt)
+cadinspect_add_test(cad occt_surface_test SOURCES occt_surface_test.cpp DEPS cadinspect::cad cadinspect_occt)

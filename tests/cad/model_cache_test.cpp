@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/cad/occt_test_shapes.h"
 #include "tests/testing/testing.h"
 
 namespace cadinspect {
@@ -54,6 +55,18 @@ void ExpectSameModel(const CadModel& a, const CadModel& b) {
       EXPECT_EQ(f.primitive->minor_radius_mm, g.primitive->minor_radius_mm);
       EXPECT_EQ(f.primitive->half_angle_rad, g.primitive->half_angle_rad);
     }
+    ASSERT_EQ(f.occt_surface.has_value(), g.occt_surface.has_value());
+    if (f.occt_surface) {
+      // The same OpenCASCADE record, evaluating to the same bits.
+      EXPECT_EQ(f.occt_surface->Serialize(), g.occt_surface->Serialize());
+      EXPECT_EQ(f.occt_surface->type_name(), g.occt_surface->type_name());
+      const Eigen::Vector2d uv = f.uv_domain.min() + Eigen::Vector2d(0.3, 0.6).cwiseProduct(f.uv_domain.sizes());
+      const SurfaceDerivatives ds = f.occt_surface->Derivatives(uv.x(), uv.y()),
+                               dt = g.occt_surface->Derivatives(uv.x(), uv.y());
+      EXPECT_EQ(ds.p, dt.p);
+      EXPECT_EQ(ds.su, dt.su);
+      EXPECT_EQ(ds.suv, dt.suv);
+    }
     ASSERT_EQ(f.surface.has_value(), g.surface.has_value());
     if (!f.surface) continue;
     const NurbsSurface& s = *f.surface;
@@ -82,6 +95,7 @@ void ExpectSameSummary(const CadReadSummary& a, const CadReadSummary& b) {
   EXPECT_EQ(a.format, b.format);
   EXPECT_EQ(a.num_faces, b.num_faces);
   EXPECT_EQ(a.unsupported_faces, b.unsupported_faces);
+  EXPECT_EQ(a.opencascade_faces, b.opencascade_faces);
   EXPECT_EQ(a.chord_tolerance_mm, b.chord_tolerance_mm);
   EXPECT_EQ(a.num_triangles, b.num_triangles);
   EXPECT_EQ(a.warnings, b.warnings);
@@ -98,6 +112,22 @@ TEST(ModelCache, IgesModelComesBackIdenticalFromTheCache) {
   EXPECT_TRUE(second.from_cache);
   EXPECT_EQ(second.tessellate_seconds, 0.0);
   EXPECT_THAT(second.BriefReport(), ::testing::HasSubstr("from the model cache"));
+  ExpectSameModel(read, cached);
+  ExpectSameSummary(first, second);
+}
+
+// A face OpenCASCADE evaluates (no exact NURBS) is stored as OpenCASCADE's own binary record.
+TEST(ModelCache, OpenCascadeEvaluatedFaceComesBackIdenticalFromTheCache) {
+  const std::string cache = testing::MakeTempDir() + "/cache";
+  const std::string path = testing::MakeTempDir() + "_offset.stp";
+  ASSERT_TRUE(testing::WriteStep(testing::OffsetBSplineFace(2.0), path));
+  CadReadSummary first, second;
+  const CadModel read = Read(path, cache, &first);
+  ASSERT_EQ(read.faces.size(), 1u);
+  ASSERT_TRUE(read.faces[0].occt_surface.has_value());
+  EXPECT_EQ(first.opencascade_faces, 1);
+  const CadModel cached = Read(path, cache, &second);
+  EXPECT_TRUE(second.from_cache);
   ExpectSameModel(read, cached);
   ExpectSameSummary(first, second);
 }

@@ -4,7 +4,11 @@
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepClass3d_SolidClassifier.hxx>
 #include <Geom_BSplineSurface.hxx>
-#include <Geom_OffsetSurface.hxx>
+#include <BRep_Tool.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
@@ -53,10 +57,18 @@ bool InteriorPointAndNormal(const CadModel& model, int face_id, Eigen::Vector3d*
 
 // Every face's outward normal leaves the solid: p + e n is outside, p - e n inside. e = 1 µm:
 // far above the classifier's 1e-7 mm tolerance, far below any wall thickness of the parts.
+// Faces outside the solids (AP242 files' free shells of supplemental geometry) bound nothing
+// and are left out.
 void ExpectNormalsPointOutOfTheSolid(const TopoDS_Shape& solid, const CadModel& model) {
   constexpr double kStepMm = 1e-3;
   BRepClass3d_SolidClassifier classifier(solid);
+  TopTools_IndexedMapOfShape solid_faces;
+  for (TopExp_Explorer ex(solid, TopAbs_SOLID); ex.More(); ex.Next()) TopExp::MapShapes(ex.Current(), TopAbs_FACE, solid_faces);
+  std::vector<bool> in_solid;
+  for (TopExp_Explorer ex(solid, TopAbs_FACE); ex.More(); ex.Next()) in_solid.push_back(solid_faces.Contains(ex.Current()));
+  ASSERT_EQ(in_solid.size(), model.faces.size());
   for (const Face& face : model.faces) {
+    if (!in_solid[static_cast<size_t>(face.id - 1)]) continue;
     Eigen::Vector3d p, n;
     if (!InteriorPointAndNormal(model, face.id, &p, &n)) continue;
     const Eigen::Vector3d out = p + kStepMm * n, in = p - kStepMm * n;
@@ -67,13 +79,14 @@ void ExpectNormalsPointOutOfTheSolid(const TopoDS_Shape& solid, const CadModel& 
   }
 }
 
-// Every interior tessellation vertex lies on its face's NURBS at its (u, v). Interior nodes
+// Every interior tessellation vertex lies on its face's exact surface (NURBS or OpenCASCADE's)
+// at its (u, v). Interior nodes
 // are evaluated on the OpenCASCADE surface (boundary nodes lie on the edge curves, off the
 // surface by the file's edge tolerance, so they count only with exact_edges, for shapes built
 // in memory), so only the reader's parameter map and conversion can move them: the
 // closed-form maps are exact, leaving rounding (1e-12 of the size); the sampled fallback
 // (revolution/extrusion faces) interpolates to about 1e-9 of the size.
-void ExpectVerticesOnNurbs(const CadModel& model, double size_mm, bool exact_edges = false) {
+void ExpectVerticesOnExactSurface(const CadModel& model, double size_mm, bool exact_edges = false) {
   const Mesh& mesh = model.mesh;
   // Boundary vertices: endpoints of edges used by one triangle of the face.
   std::map<std::pair<int, int>, int> edge_use;
@@ -87,12 +100,12 @@ void ExpectVerticesOnNurbs(const CadModel& model, double size_mm, bool exact_edg
   int checked = 0;
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Face& face = model.face(mesh.triangle_face_id[t]);
-    if (!face.surface) continue;
+    if (!face.has_exact_surface()) continue;
     for (int c = 0; c < 3; ++c) {
       const int v = mesh.triangles[t][c];
       if (boundary[v] && !exact_edges) continue;
       const Eigen::Vector2d& uv = mesh.vertex_uv[v];
-      worst = std::max(worst, (face.surface->Evaluate(uv.x(), uv.y()) - mesh.vertices[v]).norm());
+      worst = std::max(worst, (face.SurfaceDerivativesAt(uv.x(), uv.y(), 0).p - mesh.vertices[v]).norm());
       ++checked;
     }
   }
@@ -125,7 +138,7 @@ TEST(OcctReader, BoxWithHoleFacesTypesAreasAndNormals) {
   // to its 1e-9 relative default.
   EXPECT_NEAR(area, exact, 1e-8 * exact);
   ExpectNormalsPointOutOfTheSolid(shape, model);
-  ExpectVerticesOnNurbs(model, 50.0, /*exact_edges=*/true);
+  ExpectVerticesOnExactSurface(model, 50.0, /*exact_edges=*/true);
 }
 
 TEST(OcctReader, PlanePrimitiveNormalIsOutwardAndHoleHasTwoLoops) {
@@ -180,7 +193,7 @@ TEST(OcctReader, AnalyticFacesConvertExactly) {
       }
     }
   }
-  for (const CadModel* m : {&sphere, &torus, &cone}) ExpectVerticesOnNurbs(*m, 60.0, true);
+  for (const CadModel* m : {&sphere, &torus, &cone}) ExpectVerticesOnExactSurface(*m, 60.0, true);
   ExpectNormalsPointOutOfTheSolid(testing::Sphere(r, Eigen::Vector3d(1, 2, 3)), sphere);
   ExpectNormalsPointOutOfTheSolid(testing::Torus(30.0, 8.0), torus);
   ExpectNormalsPointOutOfTheSolid(testing::Cone(10.0, 4.0, 12.0), cone);
@@ -287,37 +300,33 @@ TEST(OcctReader, CurvesOnlyIgesHasNoFaces) {
   EXPECT_THAT(status.message(), HasSubstr("no faces"));
 }
 
-// An offset of a B-spline has no exact NURBS: the face is kept, approximated to 1e-5 mm, and
-// the summary says so.
-TEST(OcctReader, OffsetFaceIsApproximatedWithAWarning) {
-  TColgp_Array2OfPnt poles(1, 3, 1, 3);
-  for (int i = 1; i <= 3; ++i)
-    for (int j = 1; j <= 3; ++j)
-      poles(i, j) = gp_Pnt(10.0 * i, 10.0 * j, (i == 2 && j == 2) ? 6.0 : 0.0);
-  TColStd_Array1OfReal knots(1, 2);
-  knots(1) = 0.0, knots(2) = 1.0;
-  TColStd_Array1OfInteger mults(1, 2);
-  mults(1) = mults(2) = 3;
-  const Handle(Geom_BSplineSurface) base = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 2, 2);
-  const Handle(Geom_OffsetSurface) offset = new Geom_OffsetSurface(base, 2.0);
-  const TopoDS_Shape face = BRepBuilderAPI_MakeFace(offset, 0.0, 1.0, 0.0, 1.0, 1e-7).Shape();
+// An offset of a B-spline has no exact NURBS: the face is kept, evaluated by OpenCASCADE in
+// the offset surface's own parameters, and the summary says so.
+TEST(OcctReader, OffsetOfABSplineIsEvaluatedByOpenCascade) {
+  const TopoDS_Shape face = testing::OffsetBSplineFace(2.0);
+  const Handle(Geom_Surface) offset = BRep_Tool::Surface(TopoDS::Face(face));
   CadModel model;
   CadReadSummary summary;
   ASSERT_TRUE(CadModelFromShape(face, CadReadOptions{}, &model, &summary).ok()) << summary.message;
   ASSERT_EQ(model.faces.size(), 1u);
   const Face& f = model.faces[0];
   EXPECT_EQ(f.type, SurfaceType::kOffset);
-  ASSERT_TRUE(f.surface.has_value());
+  EXPECT_FALSE(f.surface.has_value());
+  ASSERT_TRUE(f.occt_surface.has_value());
+  EXPECT_EQ(EvaluationOf(f), FaceEvaluation::kOpenCascade);
+  EXPECT_EQ(summary.opencascade_faces, 1);
+  EXPECT_THAT(summary.BriefReport(), HasSubstr("1 evaluated by OpenCASCADE"));
   ASSERT_FALSE(summary.warnings.empty());
-  EXPECT_THAT(summary.warnings[0], HasSubstr("approximated within"));
-  // Same parameters as the offset surface, within the reader's acceptance bound for an
-  // approximation (10 x its 1e-5 mm target).
+  EXPECT_THAT(summary.warnings[0], HasSubstr("an offset of a Geom_BSplineSurface has no exact NURBS form"));
+  // The same parameters as the offset surface: OpenCASCADE's own evaluation, bit for bit.
   Rng& rng = testing::TestRng();
   for (int i = 0; i < 100; ++i) {
     const double u = rng.Uniform(0.0, 1.0), v = rng.Uniform(0.0, 1.0);
     const gp_Pnt p = offset->Value(u, v);
-    EXPECT_LE((f.surface->Evaluate(u, v) - Eigen::Vector3d(p.X(), p.Y(), p.Z())).norm(), 1e-4);
+    EXPECT_EQ(f.occt_surface->Evaluate(u, v), Eigen::Vector3d(p.X(), p.Y(), p.Z()));
   }
+  // Tessellation vertices carry those parameters.
+  ExpectVerticesOnExactSurface(model, 30.0);
 }
 
 struct RealModel {
@@ -340,12 +349,12 @@ TEST_P(RealData, FaceCountsNurbsAndOutwardNormals) {
   EXPECT_EQ(model.faces.size(), m.faces);
   EXPECT_EQ(summary.unsupported_faces, 0) << summary.FullReport();
   for (const Face& f : model.faces) {
-    EXPECT_TRUE(f.surface.has_value()) << "face " << f.id << ": " << f.unsupported_reason;
+    EXPECT_EQ(EvaluationOf(f), FaceEvaluation::kNurbs) << "face " << f.id << ": " << f.unsupported_reason;
     EXPECT_GT(f.source_id, 0) << "face " << f.id;
     EXPECT_GT(f.area_mm2, 0.0) << "face " << f.id;
   }
   const double size = model.BoundingBox().diagonal().norm();
-  ExpectVerticesOnNurbs(model, size);
+  ExpectVerticesOnExactSurface(model, size);
   if (!m.solid) return;
   TopoDS_Shape shape;
   if (m.format == OcctFormat::kStep) {
@@ -368,13 +377,21 @@ INSTANTIATE_TEST_SUITE_P(
         RealModel{"realdata/occt-deflector-iges/occ22470_DEFLETTORE.igs", OcctFormat::kIges, 18, true},
         RealModel{"realdata/asi-turbine-blade-iges/blade.igs", OcctFormat::kIges, 9, false},
         RealModel{"realdata/nist-ctc02-step/nist_ctc_02_asme1_rc.stp", OcctFormat::kStep, 664, true},
-        RealModel{"realdata/occt-linkrods-step/linkrods.step", OcctFormat::kStep, 37, true}),
+        RealModel{"realdata/occt-linkrods-step/linkrods.step", OcctFormat::kStep, 37, true},
+        RealModel{"realdata/nist-pmi-ap242/nist_ctc_01_asme1_ap242-e1.stp", OcctFormat::kStep, 117, true},
+        // The RC edition of the same part checks its normals (the solid classifier costs seconds).
+        RealModel{"realdata/nist-pmi-ap242/nist_ctc_02_asme1_ap242-e2.stp", OcctFormat::kStep, 637, false},
+        RealModel{"realdata/nist-pmi-ap242/nist_ftc_06_asme1_ap242-e2.stp", OcctFormat::kStep, 187, true},
+        RealModel{"realdata/nist-pmi-ap242/nist_ftc_10_asme1_ap242-e2.stp", OcctFormat::kStep, 282, true}),
     [](const auto& info) {
       const std::string p = info.param.path;
-      return std::string(p.find("deflector") != std::string::npos ? "Deflector"
-                         : p.find("blade") != std::string::npos   ? "Blade"
-                         : p.find("nist") != std::string::npos    ? "NistCtc02"
-                                                                  : "Linkrods");
+      for (const auto& [part, name] : std::vector<std::pair<std::string, std::string>>{
+               {"deflector", "Deflector"}, {"blade", "Blade"}, {"ctc_02_asme1_rc", "NistCtc02"},
+               {"linkrods", "Linkrods"}, {"ctc_01_asme1_ap242", "NistCtc01Ap242"},
+               {"ctc_02_asme1_ap242", "NistCtc02Ap242"}, {"ftc_06", "NistFtc06Ap242"},
+               {"ftc_10", "NistFtc10Ap242"}})
+        if (p.find(part) != std::string::npos) return name;
+      return std::string("Unknown");
     });
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "tests/cad/occt_test_shapes.h"
 
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
@@ -11,7 +12,12 @@
 #include <IGESControl_Writer.hxx>
 #include <Interface_Static.hxx>
 #include <STEPControl_Writer.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <Geom_OffsetSurface.hxx>
 #include <ShapeUpgrade_UnifySameDomain.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array2OfPnt.hxx>
 #include <gp_Ax2.hxx>
 
 #include "cad/occt_reader.h"
@@ -45,6 +51,19 @@ TopoDS_Shape Torus(double major_mm, double minor_mm) {
 
 TopoDS_Shape Cone(double r1_mm, double r2_mm, double h_mm) {
   return BRepPrimAPI_MakeCone(r1_mm, r2_mm, h_mm).Shape();
+}
+
+TopoDS_Shape OffsetBSplineFace(double offset_mm) {
+  TColgp_Array2OfPnt poles(1, 3, 1, 3);
+  for (int i = 1; i <= 3; ++i)
+    for (int j = 1; j <= 3; ++j)
+      poles(i, j) = gp_Pnt(10.0 * i, 10.0 * j, (i == 2 && j == 2) ? 6.0 : 0.0);
+  TColStd_Array1OfReal knots(1, 2);
+  knots(1) = 0.0, knots(2) = 1.0;
+  TColStd_Array1OfInteger mults(1, 2);
+  mults(1) = mults(2) = 3;
+  const Handle(Geom_BSplineSurface) base = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 2, 2);
+  return BRepBuilderAPI_MakeFace(new Geom_OffsetSurface(base, offset_mm), 0.0, 1.0, 0.0, 1.0, 1e-7).Shape();
 }
 
 CadModel ModelOf(const TopoDS_Shape& shape) {

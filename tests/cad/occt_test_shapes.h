@@ -25,6 +25,10 @@ TopoDS_Shape Torus(double major_mm, double minor_mm);
 // Truncated cone along z from radius r1 at z = 0 to r2 at z = h.
 TopoDS_Shape Cone(double r1_mm, double r2_mm, double h_mm);
 
+// One face: the offset by offset_mm of a biquadratic B-spline patch over [10, 30] x [10, 30]
+// mm with a 6 mm bump, over the patch's range [0, 1]^2 (a surface with no exact NURBS form).
+TopoDS_Shape OffsetBSplineFace(double offset_mm);
+
 // CadModelFromShape with default options; fails the calling test on error.
 CadModel ModelOf(const TopoDS_Shape& shape);
 

@@ -49,17 +49,18 @@ TEST(UvMap, HalfAngleIsExactOnConvertedSphere) {
   for (double k : b->UKnots()) EXPECT_NEAR(map(Eigen::Vector2d(k, 0.0)).x(), k, 1e-14);
 }
 
-TEST(UvMap, SampledFallbackIsCloseWhereNoClosedFormIsClaimed) {
+// A claim that no direction is circular does not stand: of the other combinations, the
+// half-angle map along u reproduces the converted cylinder (rounding only).
+TEST(UvMap, WrongClaimFindsTheCombinationThatReproduces) {
   const double r = 10.0;
   const Handle(Geom_Surface) cylinder = new Geom_CylindricalSurface(gp_Ax3(), r);
   const Handle(Geom_BSplineSurface) b = Convert(cylinder, 0.0, 2 * kPi, 0.0, 5.0);
   double error = 0.0;
-  // Claim no circular direction: the identity is off, the sampled map takes over.
   const UvMap map = ChooseUvMap(*cylinder, *b, false, false, 0.0, 2 * kPi, 0.0, 5.0, 1e-9, &error);
-  EXPECT_FALSE(map.identity());
-  // 64 cubic nodes per 120-degree span: the interpolation error of the smooth in-span map is
-  // of order h^4 f'''' ~ 1e-8 rad, i.e. below 1e-6 of the radius.
-  EXPECT_LE(WorstError(*cylinder, *b, map, 0.0, 2 * kPi, 0.0, 5.0), 1e-6 * r);
+  EXPECT_EQ(map.u().kind, UvMap::Table::Kind::kHalfAngle);
+  EXPECT_EQ(map.v().kind, UvMap::Table::Kind::kIdentity);
+  EXPECT_LE(error, 1e-12 * r);
+  EXPECT_LE(WorstError(*cylinder, *b, map, 0.0, 2 * kPi, 0.0, 5.0), 1e-12 * r);
 }
 
 }  // namespace
