@@ -19,9 +19,7 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Wire.hxx>
 
-#include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "cad/occt_exact_nurbs.h"
 

@@ -3,7 +3,9 @@ cadinspect_add_test(cad primitive_fit_test SOURCES primitive_fit_test.cpp DEPS c
 cadinspect_add_test(cad nurbs_surface_test SOURCES nurbs_surface_test.cpp DEPS cadinspect::cad cadinspect_occt)
 cadinspect_add_test(cad tessellation_test SOURCES tessellation_test.cpp occt_test_shapes.cpp
   DEPS cadinspect::cad cadinspect_occt)
-cadinspect_add_test(cad occt_reader_test SOURCES occt_reader_test.cpp occt_test_shapes.cpp
+cadinspect_add_test(cad occt_reader_test SOURCES occt_reader_test.cpp occt_model_checks.cpp occt_test_shapes.cpp
+  DEPS cadinspect::cad cadinspect_occt)
+cadinspect_add_test(cad occt_reader_ap242_test SOURCES occt_reader_ap242_test.cpp occt_model_checks.cpp
   DEPS cadinspect::cad cadinspect_occt)
 cadinspect_add_test(cad analytic_faces_test SOURCES analytic_faces_test.cpp DEPS cadinspect::cad)
 cadinspect_add_test(cad trim_region_test SOURCES trim_region_test.cpp DEPS cadinspect::cad)
