@@ -46,9 +46,21 @@ bool Fixture::Intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doub
   double best = t_max;
   if (table && d.z() < 0.0 && o.z() > table_z_mm) {
     const double tt = (table_z_mm - o.z()) / d.z();
-    if (tt > t_min && tt < best) {
+    const Eigen::Vector3d p = o + tt * d;
+    const bool on_top = table_half_size_mm.x() <= 0.0 ||
+                        (std::abs(p.x()) <= table_half_size_mm.x() && std::abs(p.y()) <= table_half_size_mm.y());
+    if (on_top && tt > t_min && tt < best) {
       best = tt;
       *normal = Eigen::Vector3d::UnitZ();
+      found = true;
+    }
+  }
+  for (const FixtureObject& object : objects) {
+    const RigidTransform object_from_scan = object.scan_from_object.Inverse();
+    const RayHit hit = object.index->Intersect(object_from_scan * o, object_from_scan.Rotate(d), t_min, best);
+    if (hit.found() && hit.t < best) {
+      best = hit.t;
+      *normal = object.scan_from_object.Rotate(object.mesh->TriangleNormal(static_cast<size_t>(hit.triangle)));
       found = true;
     }
   }
@@ -72,6 +84,7 @@ int ScanPlan::num_passes() const {
 }
 
 Eigen::Vector3d ScanPlan::LaserOrigin(const ProfileJob& job) const {
+  if (camera) return camera_plan.centre;
   const ViewPlan& v = views[static_cast<size_t>(job.view)];
   const double s = v.scan_start_mm + job.profile * v.profile_step_mm;
   const double p = v.pass_offsets_mm[static_cast<size_t>(job.pass)];
@@ -79,18 +92,79 @@ Eigen::Vector3d ScanPlan::LaserOrigin(const ProfileJob& job) const {
 }
 
 Eigen::Vector3d ScanPlan::Detector(const ProfileJob& job, const Eigen::Vector3d& laser_origin) const {
+  if (camera) return laser_origin + baseline_mm * camera_plan.machine_from_camera.col(0);
   return laser_origin + baseline_mm * views[static_cast<size_t>(job.view)].profile_dir;
 }
 
 Eigen::Vector3d ScanPlan::RayDirection(const ProfileJob& job, int sample) const {
+  if (camera) {
+    const CameraPlan& c = camera_plan;
+    const Eigen::Vector3d pixel((sample + 0.5 - 0.5 * c.columns) / c.focal_px, (job.profile + 0.5 - 0.5 * c.rows) / c.focal_px, 1.0);
+    return (c.machine_from_camera * pixel).normalized();
+  }
   const ViewPlan& v = views[static_cast<size_t>(job.view)];
   const double f = points_per_profile > 1 ? static_cast<double>(sample) / (points_per_profile - 1) : 0.5;
   const double angle = -half_fov_rad + 2.0 * half_fov_rad * f;
   return (std::sin(angle) * v.profile_dir - std::cos(angle) * Eigen::Vector3d::UnitZ()).normalized();
 }
 
-ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad) {
+namespace {
+
+// Places the other models: each turned, scaled and set down on the table with its footprint
+// centre at centre + center_mm.
+Status PlaceObjects(const SensorOptions& sensor, const std::vector<std::shared_ptr<const Mesh>>& meshes,
+                    const Eigen::Vector3d& centre, Fixture* fixture) {
+  if (meshes.size() != sensor.objects.size()) {
+    return Status::InvalidInput(std::to_string(sensor.objects.size()) + " objects in the sensor options but " +
+                                std::to_string(meshes.size()) + " models given");
+  }
+  for (size_t k = 0; k < meshes.size(); ++k) {
+    const SceneObject& spec = sensor.objects[k];
+    if (!meshes[k] || meshes[k]->num_triangles() == 0) {
+      return Status::InvalidInput("objects[" + std::to_string(k) + "] (" + spec.path + "): the model has no triangles");
+    }
+    auto scaled = std::make_shared<Mesh>(*meshes[k]);
+    for (Eigen::Vector3d& v : scaled->vertices) v *= spec.scale;
+    const Eigen::Matrix3d r = RigidTransform::FromTranslationEulerDeg(Eigen::Vector3d::Zero(), spec.rotation_deg).rotation();
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& v : scaled->vertices) box.extend(r * v);
+    const Eigen::Vector3d foot(box.center().x(), box.center().y(), box.min().z());
+    const Eigen::Vector3d target(centre.x() + spec.center_mm.x(), centre.y() + spec.center_mm.y(), fixture->table_z_mm);
+    Status st;
+    std::unique_ptr<MeshIndex> index = MeshIndex::Build(*scaled, &st);
+    if (!index || !st.ok()) return Status::InvalidInput("objects[" + std::to_string(k) + "] (" + spec.path + "): " + st.message());
+    FixtureObject object;
+    object.scan_from_object = RigidTransform(r, target - foot);
+    object.index = std::move(index);
+    object.mesh = std::move(scaled);
+    fixture->objects.push_back(std::move(object));
+  }
+  return Status::Ok();
+}
+
+// The camera at standoff_mm from the table point below the machine origin, its optical axis
+// turned from vertical about the machine x axis by camera_tilt_deg.
+CameraPlan PlaceCamera(const SensorOptions& sensor, double table_z_mm) {
+  CameraPlan c;
+  const double t = sensor.camera_tilt_deg * kDegToRad;
+  const Eigen::Vector3d forward(0.0, std::sin(t), -std::cos(t));
+  const Eigen::Vector3d right = Eigen::Vector3d::UnitX();
+  c.machine_from_camera.col(0) = right;
+  c.machine_from_camera.col(1) = forward.cross(right);
+  c.machine_from_camera.col(2) = forward;
+  c.centre = Eigen::Vector3d(0.0, 0.0, table_z_mm) - sensor.standoff_mm * forward;
+  c.columns = sensor.camera_columns;
+  c.rows = sensor.camera_rows;
+  c.focal_px = 0.5 * c.columns / std::tan(0.5 * sensor.field_of_view_deg * kDegToRad);
+  return c;
+}
+
+}  // namespace
+
+ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad,
+                       const std::vector<std::shared_ptr<const Mesh>>& object_meshes, Status* status) {
   ScanPlan plan;
+  if (status) *status = Status::Ok();
   plan.points_per_profile = sensor.points_per_profile;
   plan.half_fov_rad = 0.5 * sensor.field_of_view_deg * kDegToRad;
   plan.baseline_mm = sensor.baseline_mm;
@@ -112,6 +186,24 @@ ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const Rigi
     const Eigen::Vector3d lo(centre.x() + c.center_mm.x() - 0.5 * c.size_mm.x(),
                              centre.y() + c.center_mm.y() - 0.5 * c.size_mm.y(), box.min().z());
     plan.fixture.clamps.emplace_back(lo, lo + c.size_mm);
+  }
+  plan.fixture.table_half_size_mm = 0.5 * sensor.table_size_mm;
+  const Status placed = PlaceObjects(sensor, object_meshes, centre, &plan.fixture);
+  if (!placed.ok()) {
+    if (status) *status = placed;
+    return plan;
+  }
+  if (sensor.kind == SensorKind::kCamera) {
+    plan.camera = true;
+    plan.camera_plan = PlaceCamera(sensor, plan.fixture.table_z_mm);
+    plan.points_per_profile = sensor.camera_columns;
+    ViewPlan vp;
+    vp.cad_from_machine = scan_from_cad.Inverse();
+    vp.num_profiles = sensor.camera_rows;
+    vp.pass_offsets_mm = {0.0};
+    for (int j = 0; j < vp.num_profiles; ++j) plan.jobs.push_back({0, 0, j});
+    plan.views.push_back(vp);
+    return plan;
   }
 
   const double a = sensor.scan_direction_deg * kDegToRad;

@@ -6,25 +6,39 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "acquisition/sensor_options.h"
+#include "cad/closest_point.h"
 #include "cad/mesh.h"
 #include "common/rigid_transform.h"
+#include "common/status.h"
 
 namespace cadinspect {
 
-// Table plane and clamp boxes, in the scan frame (they ride on the rotary table with the part).
+// A model standing on the table (SceneObject), scaled, with its ray index.
+struct FixtureObject {
+  std::shared_ptr<const Mesh> mesh;        // in the object's own frame, scale applied
+  std::shared_ptr<const MeshIndex> index;  // on mesh
+  RigidTransform scan_from_object;
+};
+
+// Table plane, clamp boxes and other models, in the scan frame (they ride on the rotary table
+// with the part).
 struct Fixture {
   bool table = false;
   double table_z_mm = 0.0;                  // the table's top face is z = table_z_mm, normal +z
+  // Half the table top's extent in x and y about the machine origin, mm (0: unbounded).
+  Eigen::Vector2d table_half_size_mm = Eigen::Vector2d::Zero();
   std::vector<Eigen::AlignedBox3d> clamps;  // axis-aligned in the scan frame
+  std::vector<FixtureObject> objects;
 
   // First hit of origin + t * direction (unit) with t in (t_min, t_max): t and the outward
   // unit normal there. False when nothing is hit.
   bool Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
                  double t_max, double* t, Eigen::Vector3d* normal) const;
-  bool empty() const { return !table && clamps.empty(); }
+  bool empty() const { return !table && clamps.empty() && objects.empty(); }
 };
 
 // One rotary-table orientation and its gantry passes, in that view's machine frame.
@@ -47,8 +61,19 @@ struct ProfileJob {
   int profile = 0;
 };
 
+// A camera-like sensor (SensorKind::kCamera): one view, one profile job per pixel row.
+struct CameraPlan {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // centre of projection, machine frame
+  // Columns: the camera's x (right), y (down), z (optical axis) in the machine frame.
+  Eigen::Matrix3d machine_from_camera = Eigen::Matrix3d::Identity();
+  double focal_px = 1.0;  // focal length in pixels
+  int columns = 0, rows = 0;
+};
+
 struct ScanPlan {
   std::vector<ViewPlan> views;
+  bool camera = false;  // rays from camera_plan instead of a gantry's profiles
+  CameraPlan camera_plan;
   std::vector<ProfileJob> jobs;  // every profile of every pass of every view, in scan order
   Fixture fixture;
   int points_per_profile = 0;
@@ -67,8 +92,12 @@ struct ScanPlan {
 // Lays out the scan of a part whose tessellation is mesh (CAD frame) placed at scan_from_cad:
 // for each view, the part's footprint (plus scan_margin_mm) is covered by passes along the
 // scan direction, the sensor height puts the stand-off at the part's mid-height, and the
-// fixture is placed under the part's lowest point of view 0 with the clamps around the
-// footprint centre.
-ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad);
+// fixture is placed under the part's lowest point of view 0 with the clamps and the other
+// models (object_meshes, parallel to sensor.objects, each set down on the table) around the
+// footprint centre. A camera (sensor.kind) instead looks at the table point below the machine
+// origin from standoff_mm away, one job per pixel row. *status: why an object cannot be used.
+ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad,
+                       const std::vector<std::shared_ptr<const Mesh>>& object_meshes = {},
+                       Status* status = nullptr);
 
 }  // namespace cadinspect

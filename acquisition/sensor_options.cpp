@@ -42,11 +42,16 @@ const std::vector<DoubleField>& DoubleFields() {
       {"speckle_max_mm", &SensorOptions::speckle_max_mm, {0, kInf, true, true}},
       {"multipath_share", &SensorOptions::multipath_share, {0, 1, false, false}},
       {"multipath_max_distance_mm", &SensorOptions::multipath_max_distance_mm, {0, kInf, true, true}},
+      {"camera_tilt_deg", &SensorOptions::camera_tilt_deg, {0, 80, false, false}},
+      {"mixed_pixel_probability", &SensorOptions::mixed_pixel_probability, {0, 1, false, false}},
   };
   return kFields;
 }
 
 constexpr Range kPointsPerProfileRange{2, 100000, false, false};
+constexpr Range kCameraPixelsRange{2, 100000, false, false};
+constexpr Range kTableSizeRange{0, kInf, false, true};
+constexpr Range kScaleRange{0, kInf, true, true};
 constexpr Range kTiltRange{-60, 60, false, false};
 constexpr Range kRotationRange{-360, 360, false, false};
 constexpr Range kClampSizeRange{0, kInf, true, true};
@@ -101,7 +106,38 @@ Status ParseClamps(const std::string& source, const YAML::Node& node, std::vecto
   return Status::Ok();
 }
 
+Status ParseObjects(const std::string& source, const YAML::Node& node, std::vector<SceneObject>* objects) {
+  using namespace yaml_fields;
+  if (!node.IsSequence()) return Error(source, node, "objects must be a list of {path, center_mm, rotation_deg, scale}");
+  objects->clear();
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node o = node[i];
+    const std::string where = "objects[" + std::to_string(i) + "].";
+    if (!o.IsMap()) return Error(source, o, where + " must be a map");
+    Status st = CheckKeys(source, o, where, {"path", "center_mm", "rotation_deg", "scale"});
+    if (!st.ok()) return st;
+    if (!o["path"] || !o["path"].IsScalar()) return Error(source, o, where + "path (a model file) is required");
+    SceneObject object;
+    object.path = o["path"].Scalar();
+    if (o["center_mm"]) st = ReadVector(source, where + "center_mm", o["center_mm"], 2, object.center_mm.data());
+    if (st.ok() && o["rotation_deg"]) st = ReadVector(source, where + "rotation_deg", o["rotation_deg"], 3, object.rotation_deg.data());
+    if (st.ok() && o["scale"]) st = ReadDoubleIn(source, where + "scale", o["scale"], kScaleRange, &object.scale);
+    if (!st.ok()) return st;
+    objects->push_back(object);
+  }
+  return Status::Ok();
+}
+
 }  // namespace
+
+const char* ToString(SensorKind kind) { return kind == SensorKind::kCamera ? "camera" : "profile"; }
+
+bool FromString(const std::string& text, SensorKind* kind) {
+  if (text == "profile") *kind = SensorKind::kProfile;
+  else if (text == "camera") *kind = SensorKind::kCamera;
+  else return false;
+  return true;
+}
 
 bool SensorOptions::Check(std::string* error) const {
   auto fail = [&](const std::string& message) {
@@ -123,6 +159,26 @@ bool SensorOptions::Check(std::string* error) const {
                 " (at most speckle_max_mm)");
   }
   if (views.empty()) return fail("views is empty, must hold at least one view");
+  if (kind == SensorKind::kCamera) {
+    if (!kCameraPixelsRange.Contains(camera_columns)) return fail(FieldError("camera_columns", camera_columns, kCameraPixelsRange));
+    if (!kCameraPixelsRange.Contains(camera_rows)) return fail(FieldError("camera_rows", camera_rows, kCameraPixelsRange));
+    if (views.size() != 1 || views[0].rotation_deg != 0.0 || views[0].tilt_deg != 0.0) {
+      return fail("views: a camera sees the scene in one view (views apply to the profile sensor)");
+    }
+  }
+  for (int k = 0; k < 2; ++k) {
+    if (!kTableSizeRange.Contains(table_size_mm[k])) {
+      return fail(FieldError("table_size_mm[" + std::to_string(k) + "]", table_size_mm[k], kTableSizeRange));
+    }
+  }
+  if ((table_size_mm[0] > 0.0) != (table_size_mm[1] > 0.0)) return fail("table_size_mm: both sizes > 0, or both 0 (unbounded)");
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const std::string where = "objects[" + std::to_string(i) + "].";
+    if (!kScaleRange.Contains(objects[i].scale)) return fail(FieldError(where + "scale", objects[i].scale, kScaleRange));
+    if (!objects[i].center_mm.allFinite() || !objects[i].rotation_deg.allFinite()) {
+      return fail(where + "center_mm / rotation_deg must be finite");
+    }
+  }
   for (size_t i = 0; i < views.size(); ++i) {
     const std::string where = "views[" + std::to_string(i) + "].";
     if (!kRotationRange.Contains(views[i].rotation_deg)) {
@@ -159,7 +215,8 @@ Status ParseSensorOptions(const std::string& yaml_text, const std::string& sourc
     return Status::Ok();
   }
   if (!root.IsMap()) return Error(source, root, "a sensor file must be a map of keys");
-  std::vector<std::string> known = {"points_per_profile", "table", "views", "clamps"};
+  std::vector<std::string> known = {"points_per_profile", "table", "views", "clamps", "kind", "camera_columns",
+                                    "camera_rows", "camera_frame", "table_size_mm", "objects", "keep_all_clutter"};
   for (const DoubleField& f : DoubleFields()) known.push_back(f.name);
   st = CheckKeys(source, root, "", known);
   try {
@@ -173,6 +230,17 @@ Status ParseSensorOptions(const std::string& yaml_text, const std::string& sourc
     if (st.ok() && root["table"]) st = ReadBool(source, "table", root["table"], &parsed.table);
     if (st.ok() && root["views"]) st = ParseViews(source, root["views"], &parsed.views);
     if (st.ok() && root["clamps"]) st = ParseClamps(source, root["clamps"], &parsed.clamps);
+    if (st.ok() && root["kind"] && (!root["kind"].IsScalar() || !FromString(root["kind"].Scalar(), &parsed.kind))) {
+      st = Error(source, root["kind"], "kind must be profile or camera");
+    }
+    if (st.ok() && root["camera_columns"]) {
+      st = ReadIntIn(source, "camera_columns", root["camera_columns"], kCameraPixelsRange, &parsed.camera_columns);
+    }
+    if (st.ok() && root["camera_rows"]) st = ReadIntIn(source, "camera_rows", root["camera_rows"], kCameraPixelsRange, &parsed.camera_rows);
+    if (st.ok() && root["camera_frame"]) st = ReadBool(source, "camera_frame", root["camera_frame"], &parsed.camera_frame);
+    if (st.ok() && root["table_size_mm"]) st = ReadVector(source, "table_size_mm", root["table_size_mm"], 2, parsed.table_size_mm.data());
+    if (st.ok() && root["objects"]) st = ParseObjects(source, root["objects"], &parsed.objects);
+    if (st.ok() && root["keep_all_clutter"]) st = ReadBool(source, "keep_all_clutter", root["keep_all_clutter"], &parsed.keep_all_clutter);
   } catch (const YAML::Exception& e) {
     return Status::InvalidInput(source + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
@@ -209,6 +277,22 @@ std::string SensorOptionsToYaml(const SensorOptions& o) {
         << YAML::BeginSeq << c.center_mm.x() << c.center_mm.y() << YAML::EndSeq << YAML::Key << "size_mm"
         << YAML::Value << YAML::Flow << YAML::BeginSeq << c.size_mm.x() << c.size_mm.y() << c.size_mm.z()
         << YAML::EndSeq << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "kind" << YAML::Value << ToString(o.kind);
+  out << YAML::Key << "camera_columns" << YAML::Value << o.camera_columns;
+  out << YAML::Key << "camera_rows" << YAML::Value << o.camera_rows;
+  out << YAML::Key << "camera_frame" << YAML::Value << o.camera_frame;
+  out << YAML::Key << "table_size_mm" << YAML::Value << YAML::Flow << YAML::BeginSeq << o.table_size_mm.x()
+      << o.table_size_mm.y() << YAML::EndSeq;
+  out << YAML::Key << "keep_all_clutter" << YAML::Value << o.keep_all_clutter;
+  out << YAML::Key << "objects" << YAML::Value << YAML::BeginSeq;
+  for (const SceneObject& s : o.objects) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "path" << YAML::Value << s.path << YAML::Key << "center_mm"
+        << YAML::Value << YAML::Flow << YAML::BeginSeq << s.center_mm.x() << s.center_mm.y() << YAML::EndSeq
+        << YAML::Key << "rotation_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq << s.rotation_deg.x()
+        << s.rotation_deg.y() << s.rotation_deg.z() << YAML::EndSeq << YAML::Key << "scale" << YAML::Value << s.scale
+        << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

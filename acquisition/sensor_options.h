@@ -24,6 +24,27 @@ struct RotaryView {
   double tilt_deg = 0.0;      // then about the machine x axis through the part centre, degrees, |tilt| <= 60
 };
 
+// What kind of sensor is simulated.
+enum class SensorKind {
+  kProfile,  // a laser profile sensor moved by a gantry over the part (the default)
+  kCamera,   // a fixed camera-like sensor (time of flight, stereo, structured light) seeing the
+             // whole scene: one ray per pixel from one centre of projection
+};
+const char* ToString(SensorKind kind);  // "profile", "camera"
+bool FromString(const std::string& text, SensorKind* kind);
+
+// Another model standing on the table near the part (a neighbouring part, a fixture): it
+// returns clutter and casts shadows. The caller reads the model (SimulationOptions::object_meshes).
+struct SceneObject {
+  std::string path;  // CAD or mesh file, as given (relative paths: to the sensor file's folder)
+  // x, y of its footprint centre on the table relative to the part's footprint centre, mm.
+  Eigen::Vector2d center_mm = Eigen::Vector2d::Zero();
+  // XYZ Euler angles (R = Rz Ry Rx) it is turned by before it is set down on the table, degrees.
+  Eigen::Vector3d rotation_deg = Eigen::Vector3d::Zero();
+  // Uniform scale of the model, > 0.
+  double scale = 1.0;
+};
+
 // An axis-aligned clamp box standing on the table, placed in the table frame relative to the
 // part's footprint centre (x, y in mm); it casts clutter points and shadows.
 struct ClampBox {
@@ -32,6 +53,7 @@ struct ClampBox {
 };
 
 struct SensorOptions {
+  SensorKind kind = SensorKind::kProfile;
   // --- optics ---
   // Laser samples per profile (rays of one fan), >= 2.
   int points_per_profile = 400;
@@ -44,6 +66,22 @@ struct SensorOptions {
   // Laser-to-detector distance along the profile direction, mm, >= 0 (0: no triangulation
   // occlusion).
   double baseline_mm = 40.0;
+
+  // --- camera (kind: camera) ---
+  // The camera looks at the table point below the machine origin from standoff_mm away;
+  // field_of_view_deg is its horizontal field of view (the vertical one follows from the
+  // pixel grid); points_per_profile, the gantry motion and the views do not apply.
+  // Pixels per row and rows, >= 2 each.
+  int camera_columns = 320;
+  int camera_rows = 240;
+  // Optical axis from vertical, turned about the machine x axis, degrees, in [0, 80].
+  double camera_tilt_deg = 0.0;
+  // Write the points in the camera frame (x right, y down, z along the optical axis, origin at
+  // the centre of projection) instead of the machine frame.
+  bool camera_frame = false;
+  // Probability that a pixel beside a depth jump returns a range between the two surfaces (a
+  // time-of-flight camera's mixed pixels), in [0, 1]; such points count as speckle.
+  double mixed_pixel_probability = 0.0;
 
   // --- gantry motion ---
   // Scan direction in the machine x-y plane: angle from +y, counter-clockwise seen from +z,
@@ -91,8 +129,15 @@ struct SensorOptions {
   // --- fixture ---
   // A table plane under the part (touching its lowest point in view 0) returns clutter.
   bool table = true;
+  // Size of the table top in x and y, centred on the machine origin, mm (0 x 0: unbounded).
+  Eigen::Vector2d table_size_mm = Eigen::Vector2d::Zero();
   // Clamp boxes standing on the table.
   std::vector<ClampBox> clamps;
+  // Other models standing on the table.
+  std::vector<SceneObject> objects;
+  // Keep every fixture and object return (a scene): none is thinned, and outlier_fraction
+  // counts only the speckle and multipath points that replace part returns.
+  bool keep_all_clutter = false;
 
   bool Check(std::string* error) const;
 };
@@ -103,8 +148,9 @@ double RangeSigmaMm(const SensorOptions& options, double range_mm, double cos_in
 
 // Parses sensor YAML text (all keys optional, defaults above; unknown keys, wrong types and
 // out-of-range values are errors naming the key, the allowed range and the source).
-// Layout: flat keys of SensorOptions plus `views: [{rotation_deg, tilt_deg}]` and
-// `clamps: [{center_mm: [x, y], size_mm: [sx, sy, sz]}]`. kInvalidInput on any error.
+// Layout: flat keys of SensorOptions plus `views: [{rotation_deg, tilt_deg}]`,
+// `clamps: [{center_mm: [x, y], size_mm: [sx, sy, sz]}]`, `table_size_mm: [x, y]` and
+// `objects: [{path, center_mm: [x, y], rotation_deg: [rx, ry, rz], scale}]`. kInvalidInput on any error.
 Status ParseSensorOptions(const std::string& yaml_text, const std::string& source_name,
                           SensorOptions* options);
 // Reads and parses a sensor YAML file (source name = path).

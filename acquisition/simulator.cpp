@@ -218,6 +218,28 @@ struct Output {
   double min_sigma_mm = std::numeric_limits<double>::infinity(), max_sigma_mm = 0.0;
 };
 
+// A time-of-flight pixel straddling a depth jump to a neighbouring sample of its row mixes
+// the two ranges: the range of the neighbour beyond the larger jump, NaN when there is none.
+// A jump is a range step larger than one surface can make between neighbouring rays (range x
+// ray angle x tan of the largest incidence) plus five noise sigmas.
+double MixedPixelPartner(const Context& c, const std::vector<Return>& returns, size_t j) {
+  const Return& r = returns[j];
+  const double ray_angle = c.plan.camera ? 1.0 / c.plan.camera_plan.focal_px
+                                         : 2.0 * c.plan.half_fov_rad / std::max(1, c.plan.points_per_profile - 1);
+  const double jump = 5.0 * RangeSigmaMm(c.sensor, r.t_mm, r.cos_incidence) +
+                      r.t_mm * ray_angle * std::tan(std::min(c.sensor.max_incidence_deg, 85.0) * kDegToRad);
+  double partner = kNan, best = jump;
+  for (size_t k : {j - 1, j + 1}) {
+    if (k >= returns.size() || std::abs(returns[k].sample - r.sample) != 1) continue;
+    const double d = std::abs(returns[k].t_mm - r.t_mm);
+    if (d > best) {
+      best = d;
+      partner = returns[k].t_mm;
+    }
+  }
+  return partner;
+}
+
 // Phase 2: thinning of fixture clutter, spurious replacement, noise along the ray.
 void EmitProfile(const Context& c, const ProfileJob& job, const std::vector<Return>& returns, double keep_clutter,
                  double spurious, Rng& rng, Output* out) {
@@ -225,7 +247,8 @@ void EmitProfile(const Context& c, const ProfileJob& job, const std::vector<Retu
   const Eigen::Vector3d origin_m = c.plan.LaserOrigin(job);
   const Eigen::Vector3d o_c = view.cad_from_machine * origin_m;
   const Eigen::Vector3d detector_c = view.cad_from_machine * c.plan.Detector(job, origin_m);
-  for (const Return& r : returns) {
+  for (size_t j = 0; j < returns.size(); ++j) {
+    const Return& r = returns[j];
     const Eigen::Vector3d d_c = view.cad_from_machine.Rotate(c.plan.RayDirection(job, r.sample));
     PointTruth truth;
     truth.view = job.view;
@@ -236,7 +259,17 @@ void EmitProfile(const Context& c, const ProfileJob& job, const std::vector<Retu
         ++out->thinned;
         continue;
       }
-    } else if (rng.Uniform() < spurious) {
+    }
+    if (c.sensor.mixed_pixel_probability > 0.0 && rng.Uniform() < c.sensor.mixed_pixel_probability) {
+      const double partner = MixedPixelPartner(c, returns, j);
+      if (std::isfinite(partner)) {
+        truth.kind = PointKind::kSpeckle;
+        t += rng.Uniform(0.2, 0.8) * (partner - t);
+      }
+    }
+    // Part returns (not already mixed) may become speckle or multipath; no draw otherwise, so
+    // a seed gives the same scan with and without these options.
+    if (truth.kind == PointKind::kSurface && rng.Uniform() < spurious) {
       double t_multipath = 0.0;
       if (rng.Uniform() < c.sensor.multipath_share && MultipathRange(c, o_c, d_c, r, detector_c, &t_multipath)) {
         truth.kind = PointKind::kMultipath;
@@ -322,7 +355,8 @@ SimulationSummary RunSimulation(const SimulationOptions& options, const CadModel
   const SensorOptions& sensor = options.sensor;
   const RigidTransform scan_from_cad = SimulationPose(options, model);
   summary.cad_from_scan = scan_from_cad.Inverse();
-  const ScanPlan plan = BuildScanPlan(sensor, mesh, scan_from_cad);
+  const ScanPlan plan = BuildScanPlan(sensor, mesh, scan_from_cad, options.object_meshes, &st);
+  if (!st.ok()) return finish(SimulationSummary::Termination::kInvalidInput, st.message());
   summary.views = static_cast<int>(plan.views.size());
   summary.passes = plan.num_passes();
   summary.profiles = static_cast<int64_t>(plan.jobs.size());
@@ -389,9 +423,9 @@ SimulationSummary RunSimulation(const SimulationOptions& options, const CadModel
   const double f = sensor.outlier_fraction, s = sensor.clutter_share;
   const double p_count = static_cast<double>(genuine_surface), c_count = static_cast<double>(genuine_clutter);
   double kept_clutter = c_count;
-  if (c_count * (1.0 - s * f) > s * f * p_count) kept_clutter = s * f * p_count / (1.0 - s * f);
+  if (!sensor.keep_all_clutter && c_count * (1.0 - s * f) > s * f * p_count) kept_clutter = s * f * p_count / (1.0 - s * f);
   const double keep_clutter = c_count > 0.0 ? kept_clutter / c_count : 1.0;
-  const double spurious = std::max(0.0, (f * (p_count + kept_clutter) - kept_clutter) / p_count);
+  const double spurious = sensor.keep_all_clutter ? f : std::max(0.0, (f * (p_count + kept_clutter) - kept_clutter) / p_count);
 
   // Phase 2: emit points in scan order.
   std::vector<Output> outputs(static_cast<size_t>(num_jobs));
@@ -428,6 +462,14 @@ SimulationSummary RunSimulation(const SimulationOptions& options, const CadModel
   for (int64_t n : summary.points_per_face) summary.faces_hit += n > 0 ? 1 : 0;
   if (summary.surface_points == 0) summary.min_sigma_mm = 0.0;
 
+  if (plan.camera && sensor.camera_frame) {
+    // camera_from_machine: the machine (scan) frame's points into the camera's.
+    const RigidTransform machine_from_camera(plan.camera_plan.machine_from_camera, plan.camera_plan.centre);
+    const RigidTransform camera_from_machine = machine_from_camera.Inverse();
+    tbb::parallel_for(size_t{0}, scan->points.size(), [&](size_t i) { scan->points[i] = camera_from_machine * scan->points[i]; });
+    for (Eigen::Vector3d& o : scan->sensor_origins) o = camera_from_machine * o;
+    summary.cad_from_scan = summary.cad_from_scan * machine_from_camera;
+  }
   truth->cad_from_scan = summary.cad_from_scan;
   truth->seed = options.seed;
   truth->cad_path = model.path;

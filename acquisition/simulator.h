@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,8 @@ struct SimulationOptions {
   // kGiven: p_in_scan = scan_from_cad * p_in_cad. Identity puts the CAD origin at the machine
   // origin; the sensor height and scan area follow the part wherever it is.
   RigidTransform scan_from_cad;
-  // kRandom: largest tilt of the part's z axis from vertical, degrees, in [0, 90].
+  // kRandom: largest tilt of the part's z axis from vertical, degrees, in [0, 180] (180: any
+  // orientation; the part then rests on the table with whatever side is lowest).
   double random_max_tilt_deg = 20.0;
   // kRandom: largest shift of the part centre from the machine origin in x and y, mm, >= 0.
   double random_max_shift_mm = 20.0;
@@ -55,6 +57,8 @@ struct SimulationOptions {
   ProjectionOptions projection;
   // Keep the laser origin of every point in Scan::sensor_origins (scan frame).
   bool keep_sensor_origins = false;
+  // The models of sensor.objects, parallel to it (the caller reads them), CAD frame of each.
+  std::vector<std::shared_ptr<const Mesh>> object_meshes;
 
   bool Check(std::string* error) const;
 };

@@ -29,8 +29,8 @@ bool SimulationOptions::Check(std::string* error) const {
   if (!sensor.Check(&why)) return fail(why);
   if (!defects.Check(&why)) return fail(why);
   if (!projection.Check(&why)) return fail(why);
-  if (!(random_max_tilt_deg >= 0.0 && random_max_tilt_deg <= 90.0)) {
-    return fail("SimulationOptions::random_max_tilt_deg = " + std::to_string(random_max_tilt_deg) + ", must be in [0, 90]");
+  if (!(random_max_tilt_deg >= 0.0 && random_max_tilt_deg <= 180.0)) {
+    return fail("SimulationOptions::random_max_tilt_deg = " + std::to_string(random_max_tilt_deg) + ", must be in [0, 180]");
   }
   if (!(random_max_shift_mm >= 0.0 && std::isfinite(random_max_shift_mm))) {
     return fail("SimulationOptions::random_max_shift_mm = " + std::to_string(random_max_shift_mm) + ", must be >= 0");

@@ -11,6 +11,7 @@ cadinspect_add_library(NAME app
     inspection_outputs.cpp
     register_command.cpp
     report_command.cpp
+    scene_flags.cpp
     segment_command.cpp
     simulate_command.cpp
     spc_command.cpp

@@ -1,9 +1,12 @@
-// `cadinspect register`: LMedS-ICP registration of a scan to its CAD model (issue 5).
+// `cadinspect register`: registration of a scan to its CAD model: the scene stage (scene/)
+// when the scan is a scene or a crop is given, then LMedS-ICP on the points it kept.
 //
 // Writes pose.json (registration/registration_json.h) and optionally the scan moved into the
-// CAD frame with per-point "inlier" and "residual_mm" properties. Exit 0 for a reliable pose,
-// 30 when a pose was found but is flagged unreliable (a later verdict would be INCONCLUSIVE),
-// 3 for unusable input (no pose, nothing written), 2 for usage, 4 internal/cancelled.
+// CAD frame with per-point "inlier", "residual_mm" and (when the scene stage set any point
+// aside) "scene_reason" properties. Exit 0 for a reliable pose, 30 when a pose was found but
+// is flagged unreliable or no pose explains the scene (termination no_pose_found, pose.json
+// still written; a later verdict would be INCONCLUSIVE), 3 for unusable input (the
+// scene stage removed every point: the message names the step; nothing written), 2 for usage, 4 internal/cancelled.
 
 #include <CLI/CLI.hpp>
 
@@ -20,14 +23,18 @@
 #include "cad/projection.h"
 #include "registration/registration.h"
 #include "registration/registration_json.h"
+#include "registration/scene_registration.h"
+#include "app/scene_flags.h"
 
 namespace cadinspect {
 namespace {
 
 constexpr const char* kName = "register";
 
-// The scan moved into the CAD frame, with the inlier mask and |distance| to the CAD.
-Scan AlignedScan(const Scan& scan, const RegistrationSummary& s, const CadProjector& projector) {
+// The scan moved into the CAD frame, with the inlier mask and |distance| to the CAD, and the
+// scene stage's reason per point (SceneReason's value) when it recorded any.
+Scan AlignedScan(const Scan& scan, const RegistrationSummary& s, const CadProjector& projector,
+                 const std::vector<SceneReason>& reasons) {
   Scan out = scan;
   out.normals.clear();
   out.sensor_origins.clear();
@@ -41,6 +48,10 @@ Scan AlignedScan(const Scan& scan, const RegistrationSummary& s, const CadProjec
     inlier.push_back(i < s.inlier_mask.size() ? s.inlier_mask[i] : 0);
     residual.push_back(proj[i].found() ? proj[i].signed_distance_mm : std::nan(""));
   }
+  if (!reasons.empty()) {
+    std::vector<double>& reason = out.extra["scene_reason"];
+    for (SceneReason r : reasons) reason.push_back(static_cast<double>(r));
+  }
   return out;
 }
 
@@ -51,7 +62,9 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
                "Exit 0 reliable pose, 30 pose flagged unreliable, 3 unusable input", kName);
   std::string cad_path, scan_path, out_path, aligned_path, units_text = "mm", initial_path, coarse_text = "auto";
   bool verbose = false, no_exact = false;
-  RegistrationOptions options;
+  SceneRegistrationOptions scene_options;
+  RegistrationOptions& options = scene_options.registration;
+  SceneFlags scene_flags;
   app.add_option("--cad", cad_path, "CAD model (IGES, STEP, STL, PLY, OBJ)")->required();
   app.add_option("--scan", scan_path, "scan (PLY, PCD, XYZ/ASC/CSV)")->required();
   app.add_option("--out", out_path, "pose JSON to write")->required();
@@ -73,6 +86,7 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
   app.add_option("--max-rms", options.reliability.max_rms_residual_mm, "inlier RMS above this (mm) flags residual_too_high");
   app.add_flag("--no-exact", no_exact, "refine on the tessellation instead of the exact NURBS");
   app.add_flag("-v,--verbose", verbose, "print the full registration report");
+  AddSceneFlags(app, &scene_flags);
   int exit_code = 0;
   if (!ParseCommandLine(app, args, &exit_code)) return exit_code;
 
@@ -82,6 +96,7 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
     return FailCommand(kName, Status::InvalidArgument("--coarse " + coarse_text + ": must be auto, always or never"));
   }
   options.use_exact_surface = !no_exact;
+  if (Status st = ApplySceneFlags(scene_flags, &scene_options.scene); !st.ok()) return FailCommand(kName, st);
   std::string error;
   if (!options.Check(&error)) return FailCommand(kName, Status::InvalidArgument(error));
   ScanFormat aligned_format = ScanFormat::kPlyBinary;
@@ -105,18 +120,22 @@ int RunRegisterCommand(const std::vector<std::string>& args) {
     return FailCommand(kName, st);
   }
 
-  const RegistrationSummary summary =
-      RunRegistration(options, model, projector->index(), projector.get(), scan, &progress, initial);
-  std::cout << (verbose ? summary.FullReport() : summary.BriefReport() + "\n");
+  SceneData scene;
+  const SceneRegistrationSummary result =
+      RunSceneRegistration(scene_options, model, projector->index(), projector.get(), scan, &scene, &progress, initial);
+  const RegistrationSummary& summary = result.registration;
+  std::cout << (verbose ? summary.FullReport() + result.scene.FullReport() : result.BriefReport() + "\n");
   switch (summary.termination) {
     case RegistrationSummary::Termination::kBadInput: return FailCommand(kName, Status::InvalidInput(scan_path + ": " + summary.message));
     case RegistrationSummary::Termination::kCancelled: return FailCommand(kName, Status::Cancelled(summary.message));
     default: break;
   }
   if (!aligned_path.empty() && summary.ok()) {
-    if (Status st = WriteScan(aligned_path, AlignedScan(scan, summary, *projector), aligned_format); !st.ok()) return FailCommand(kName, st);
+    if (Status st = WriteScan(aligned_path, AlignedScan(scan, summary, *projector, scene.reasons), aligned_format); !st.ok()) {
+      return FailCommand(kName, st);
+    }
   }
-  if (Status st = WriteRegistrationJson(out_path, summary); !st.ok()) return FailCommand(kName, st);
+  if (Status st = WriteRegistrationJson(out_path, result, scene.reasons); !st.ok()) return FailCommand(kName, st);
   std::cout << "wrote " << out_path << (aligned_path.empty() || !summary.ok() ? "" : ", " + aligned_path) << "\n";
   return summary.reliable() ? 0 : 30;
 }

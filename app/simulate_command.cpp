@@ -59,6 +59,7 @@ int RunSimulateCommand(const std::vector<std::string>& args) {
   std::string cad_path, sensor_path, defects_path, pose_text = "0,0,0,0,0,0", out_path, truth_path;
   uint64_t seed = 1;
   double outlier_fraction = -1.0, chord_mm = 0.0;
+  double options_tilt_deg = SimulationOptions().random_max_tilt_deg, options_shift_mm = SimulationOptions().random_max_shift_mm;
   bool float32 = false, origins = false, verbose = false;
   app.add_option("--cad", cad_path, "CAD model to scan (IGES, STEP, STL, PLY, OBJ)")->required();
   app.add_option("--sensor", sensor_path, "sensor, motion, error model and fixture (YAML); defaults when absent");
@@ -72,12 +73,16 @@ int RunSimulateCommand(const std::vector<std::string>& args) {
   app.add_flag("--float32", float32, "binary coordinates as float32 instead of float64");
   app.add_flag("--sensor-origins", origins, "also write each point's laser origin (sx, sy, sz)");
   app.add_flag("--verbose", verbose, "print the full simulation report");
+  app.add_option("--random-tilt", options_tilt_deg, "--pose random: largest tilt of the part from upright, degrees (180: any orientation)");
+  app.add_option("--random-shift", options_shift_mm, "--pose random: largest shift of the part in x and y, mm");
   int exit_code = 0;
   if (!ParseCommandLine(app, args, &exit_code)) return exit_code;
 
   SimulationOptions options;
   options.seed = seed;
   options.keep_sensor_origins = origins;
+  options.random_max_tilt_deg = options_tilt_deg;
+  options.random_max_shift_mm = options_shift_mm;
   std::string error;
   if (!ParsePose(pose_text, &options, &error)) return FailCommand(kName, Status::InvalidArgument(error));
   ScanFormat format;
@@ -110,6 +115,18 @@ int RunSimulateCommand(const std::vector<std::string>& args) {
   CadReadSummary read_summary;
   Status st = ReadCadModel(cad_path, read_options, &model, &read_summary, &progress);
   if (!st.ok()) return FailCommand(kName, st);
+  // The other models of the scene, relative paths from the sensor file's folder.
+  for (const SceneObject& object : options.sensor.objects) {
+    std::filesystem::path path(object.path);
+    if (path.is_relative() && !sensor_path.empty()) path = std::filesystem::path(sensor_path).parent_path() / path;
+    CadModel other;
+    CadReadSummary other_summary;
+    CadReadOptions other_options = read_options;
+    other_options.chord_tolerance_mm = 0.0;
+    st = ReadCadModel(path.string(), other_options, &other, &other_summary, &progress);
+    if (!st.ok()) return FailCommand(kName, Status::InvalidInput(sensor_path + ": objects: " + st.message()));
+    options.object_meshes.push_back(std::make_shared<const Mesh>(std::move(other.mesh)));
+  }
 
   Scan scan;
   ScanTruth truth;

@@ -12,6 +12,9 @@ cadinspect_add_library(NAME registration
     registration_cad.cpp
     registration_summary.cpp
     exact_surface.cpp
+    outside_surface.cpp
+    scene_registration.cpp
     surface_model.cpp
-  PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition nlohmann_json::nlohmann_json
+    visible_coverage.cpp
+  PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition cadinspect::scene nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb)

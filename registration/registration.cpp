@@ -275,15 +275,21 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
     s->flags.push_back(RegistrationFlag::kTooFewInliers);
     why << "only " << s->num_inliers << " inliers (" << Mm(100.0 * s->inlier_fraction) << " %); ";
   }
-  if (!(s->rms_residual_mm <= gate.max_rms_residual_mm)) {
+  // The limits: the scan's noise when known, else the fixed ones.
+  const bool noise = gate.noise_sigma_mm > 0.0;
+  const double max_rms = noise ? gate.max_rms_residual_sigmas * gate.noise_sigma_mm : gate.max_rms_residual_mm;
+  const double max_t = noise ? gate.max_pose_sigma_ratio * gate.noise_sigma_mm : gate.max_translation_sigma_mm;
+  const double radius = used ? std::sqrt(rho2 / used) : 0.0;
+  const double max_r = noise && radius > 0.0 ? max_t / radius * 180.0 / std::acos(-1.0) : gate.max_rotation_sigma_deg;
+  if (!(s->rms_residual_mm <= max_rms)) {
     s->flags.push_back(RegistrationFlag::kResidualTooHigh);
-    why << "inlier RMS " << Mm(s->rms_residual_mm) << " mm > " << Mm(gate.max_rms_residual_mm) << " mm; ";
+    why << "inlier RMS " << Mm(s->rms_residual_mm) << " mm > " << Mm(max_rms) << " mm";
+    why << (noise ? " (" + Mm(gate.max_rms_residual_sigmas) + " x the scan's noise sigma " + Mm(gate.noise_sigma_mm) + " mm); " : "; ");
   }
   if (cov.unobservable_dof > 0) {
     s->flags.push_back(RegistrationFlag::kUnobservableDof);
     why << cov.unobservable_dof << " degree(s) of freedom unobservable from this scan; ";
-  } else if (!(s->rotation_sigma_deg <= gate.max_rotation_sigma_deg) ||
-             !(s->translation_sigma_mm <= gate.max_translation_sigma_mm)) {
+  } else if (!(s->rotation_sigma_deg <= max_r) || !(s->translation_sigma_mm <= max_t)) {
     s->flags.push_back(RegistrationFlag::kUncertainPose);
     why << "1-sigma " << s->rotation_sigma_deg << " deg / " << s->translation_sigma_mm << " mm; ";
   }

@@ -39,6 +39,15 @@ struct RegistrationReliabilityOptions {
   double min_inlier_fraction = 0.3;
   // Fewer inliers than this flags kTooFewInliers.
   int min_inliers = 200;
+  // The scan's noise sigma along the surface normal, mm (scene/noise_estimate.h, or the
+  // sensor's data sheet); 0: unknown, and the fixed limits max_rms_residual_mm and
+  // max_*_sigma_* below apply. When known, the limits follow it: inlier RMS above
+  // max_rms_residual_sigmas * sigma, a 1-sigma translation above max_pose_sigma_ratio * sigma
+  // or a 1-sigma rotation moving the inliers (at their RMS radius) by more than that flag: at
+  // 1 the pose moves a point by less than the noise of a single measurement.
+  double noise_sigma_mm = 0.0;
+  double max_rms_residual_sigmas = 4.0;
+  double max_pose_sigma_ratio = 1.0;
   // Inlier RMS residual above this flags kResidualTooHigh, mm (about 4x the sensor's sigma).
   double max_rms_residual_mm = 0.1;
   // An eigenvalue of the normalised point-to-plane normal matrix below this fraction of the
@@ -114,6 +123,7 @@ struct RegistrationSummary {
     kBadInput,        // empty / tiny / non-finite scan, wrong units, bad options: no pose
     kFailed,          // no candidate produced a pose (e.g. no scan point near the CAD)
     kCancelled,
+    kNoPoseFound,     // a scene: the pose explains too little of the CAD's sensor-facing surface (no pose)
   };
   Termination termination = Termination::kNotRun;
   std::string message;

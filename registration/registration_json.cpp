@@ -62,6 +62,64 @@ void ToJson(const RegistrationSummary& s, nlohmann::json* out) {
   j["cad_extent_mm"] = s.cad_extent_mm;
 }
 
+namespace {
+
+nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+void ToJson(const SceneRegistrationSummary& s, const std::vector<SceneReason>& reasons, nlohmann::json* out) {
+  ToJson(s.registration, out);
+  nlohmann::json& j = *out;
+  const ScenePreprocessingSummary& sc = s.scene;
+  if (!reasons.empty()) {
+    nlohmann::json scene = nlohmann::json::object();
+    scene["termination"] = ToString(sc.termination);
+    scene["message"] = sc.message;
+    scene["scene"] = sc.scene;
+    scene["points"] = sc.num_points;
+    scene["kept"] = sc.num_kept;
+    const SceneReasonCounts counts = CountSceneReasons(reasons);
+    nlohmann::json removed = nlohmann::json::object();
+    for (int k = 1; k < kNumSceneReasons; ++k) removed[ToString(static_cast<SceneReason>(k))] = counts[static_cast<size_t>(k)];
+    scene["removed"] = removed;
+    scene["scan_extent_mm"] = sc.scan_extent_mm;
+    scene["cad_extent_mm"] = sc.cad_extent_mm;
+    scene["sigma_mm"] = sc.sigma_mm;
+    scene["spacing_mm"] = sc.noise.ok ? nlohmann::json(sc.noise.spacing_mm) : nlohmann::json(nullptr);
+    scene["search_voxel_mm"] = sc.search_voxel_mm;
+    scene["search_points"] = sc.search_points;
+    nlohmann::json steps = nlohmann::json::array();
+    for (const SceneStepLog& step : sc.steps) {
+      steps.push_back({{"step", step.step}, {"reason", ToString(step.reason)}, {"removed", step.removed}, {"detail", step.detail}});
+    }
+    scene["steps"] = steps;
+    nlohmann::json planes = nlohmann::json::array();
+    for (const SupportPlane& p : sc.planes) {
+      planes.push_back({{"normal", Vec(p.normal)}, {"offset_mm", p.offset_mm}, {"threshold_mm", p.threshold_mm},
+                        {"span_mm", {p.span_mm[0], p.span_mm[1]}}, {"support", p.support}});
+    }
+    scene["planes"] = planes;
+    nlohmann::json clusters = nlohmann::json::array();
+    for (const SceneCluster& c : sc.clusters) {
+      if (clusters.size() == 8) break;
+      clusters.push_back({{"points", c.points}, {"extent_mm", c.extent_mm}, {"extent_ratio", c.extent_ratio},
+                          {"centroid_mm", Vec(c.centroid)}, {"kept", c.kept}});
+    }
+    scene["clusters"] = clusters;
+    scene["facing_samples"] = s.facing_samples;
+    scene["visible_coverage"] = s.visible_coverage;
+    j["scene"] = scene;
+  }
+}
+
+Status WriteRegistrationJson(const std::string& path, const SceneRegistrationSummary& summary,
+                             const std::vector<SceneReason>& reasons) {
+  nlohmann::json j;
+  ToJson(summary, reasons, &j);
+  return WriteFileAtomically(path, j.dump(2) + "\n");
+}
+
 Status WriteRegistrationJson(const std::string& path, const RegistrationSummary& summary) {
   nlohmann::json j;
   ToJson(summary, &j);

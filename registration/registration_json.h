@@ -8,6 +8,7 @@
 #include "common/rigid_transform.h"
 #include "common/status.h"
 #include "registration/registration.h"
+#include "registration/scene_registration.h"
 
 namespace cadinspect {
 
@@ -19,6 +20,13 @@ void ToJson(const RegistrationSummary& summary, nlohmann::json* out);
 
 // Writes ToJson(summary) to path atomically (2-space indent, trailing newline).
 Status WriteRegistrationJson(const std::string& path, const RegistrationSummary& summary);
+
+// ToJson(summary.registration), plus, when the scene stage changed anything, "scene" (its
+// termination, noise, kept count, points removed per SceneReason, steps, planes, clusters).
+// reasons: the scene stage's per-point reasons (empty: none recorded).
+void ToJson(const SceneRegistrationSummary& summary, const std::vector<SceneReason>& reasons, nlohmann::json* out);
+Status WriteRegistrationJson(const std::string& path, const SceneRegistrationSummary& summary,
+                             const std::vector<SceneReason>& reasons);
 
 // Reads "cad_from_scan" (and "reliable" when reliable is non-null) back from a pose.json.
 Status ReadRegistrationJson(const std::string& path, RigidTransform* cad_from_scan,

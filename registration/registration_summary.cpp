@@ -21,7 +21,8 @@ bool Lookup(const char* const (&names)[N], const std::string& text, Enum* value)
 }
 
 const char* const kModeNames[] = {"auto", "always", "never"};
-const char* const kTerminationNames[] = {"not_run", "converged", "iteration_limit", "bad_input", "failed", "cancelled"};
+const char* const kTerminationNames[] = {"not_run", "converged", "iteration_limit", "bad_input", "failed", "cancelled",
+                                        "no_pose_found"};
 const char* const kFlagNames[] = {"too_few_inliers", "residual_too_high", "unobservable_dof",
                                   "uncertain_pose", "not_converged", "ambiguous_pose"};
 
@@ -55,6 +56,9 @@ bool RegistrationReliabilityOptions::Check(std::string* error) const {
   }
   if (min_inliers < 7) return fail("min_inliers", min_inliers, ">= 7");
   if (!(max_rms_residual_mm > 0.0)) return fail("max_rms_residual_mm", max_rms_residual_mm, "> 0");
+  if (!(noise_sigma_mm >= 0.0) || !std::isfinite(noise_sigma_mm)) return fail("noise_sigma_mm", noise_sigma_mm, ">= 0");
+  if (!(max_rms_residual_sigmas > 0.0)) return fail("max_rms_residual_sigmas", max_rms_residual_sigmas, "> 0");
+  if (!(max_pose_sigma_ratio > 0.0)) return fail("max_pose_sigma_ratio", max_pose_sigma_ratio, "> 0");
   if (!(min_relative_eigenvalue >= 0.0 && min_relative_eigenvalue < 1.0)) {
     return fail("min_relative_eigenvalue", min_relative_eigenvalue, "in [0, 1)");
   }

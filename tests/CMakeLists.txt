@@ -6,6 +6,7 @@ target_link_libraries(cadinspect_testing PUBLIC cadinspect::common GTest::gtest 
 add_subdirectory(common)
 add_subdirectory(cad)
 add_subdirectory(acquisition)
+add_subdirectory(scene)
 add_subdirectory(registration)
 add_subdirectory(segmentation)
 add_subdirectory(inspect)

@@ -4,3 +4,4 @@ cadinspect_add_test(acquisition defect_spec_test SOURCES defect_spec_test.cpp DE
 cadinspect_add_test(acquisition truth_io_test SOURCES truth_io_test.cpp DEPS cadinspect::acquisition)
 cadinspect_add_test(acquisition simulator_test SOURCES simulator_test.cpp DEPS cadinspect::acquisition TBB::tbb)
 cadinspect_add_test(acquisition scan_io_test SOURCES scan_io_test.cpp DEPS cadinspect::acquisition)
+cadinspect_add_test(acquisition scene_simulation_test SOURCES scene_simulation_test.cpp DEPS cadinspect::acquisition)
