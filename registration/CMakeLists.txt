@@ -1,12 +1,17 @@
 cadinspect_add_library(NAME registration
   SOURCES
     coarse_alignment.cpp
+    face_offsets.cpp
     horn_fit.cpp
     icp.cpp
     inlier_refinement.cpp
+    linearised_pass.cpp
     lmeds_icp.cpp
+    minimal_subset_lmeds.cpp
     point_to_plane.cpp
     pose_covariance.cpp
+    robust_scale.cpp
+    register_attempt.cpp
     registration.cpp
     registration_json.cpp
     registration_cad.cpp

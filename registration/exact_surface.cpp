@@ -37,7 +37,7 @@ class ExactSurface : public SurfaceModel {
         if (!p.found() || !std::isfinite(p.signed_distance_mm)) continue;
         const double d = (round_points[k] - p.foot).norm();
         if (d > max_distance_mm) continue;
-        (*out)[order[first + k]] = {p.foot, p.normal, d, true, p.on_boundary};
+        (*out)[order[first + k]] = {p.foot, p.normal, d, true, p.on_boundary, p.face_id};
       }
     }
   }
@@ -45,6 +45,7 @@ class ExactSurface : public SurfaceModel {
   std::vector<Eigen::Vector3d> SamplePoints(size_t count, uint64_t seed) const override {
     return SampleMeshSurface(projector_.model().mesh, count, seed);
   }
+  int NumFaces() const override { return static_cast<int>(projector_.model().faces.size()); }
 
  private:
   const CadProjector& projector_;

@@ -9,64 +9,18 @@
 #include <sstream>
 
 #include "registration/icp.h"
-#include "registration/lmeds_icp.h"
+#include "registration/linearised_pass.h"
 #include "registration/point_to_plane.h"
+#include "registration/robust_scale.h"
 
 namespace cadinspect {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// One pass's pairs, linearised: at the pass pose point i sits at x_i with foot q_i and normal
-// n_i; after a small motion D(x) (point_to_plane.h, about centre) its signed distance to the
-// tangent plane is r0_i + J_i x, J_i = [(x_i - c) x n_i, n_i]. across2_i is the squared part of
-// its offset that is not along n_i (a foot on a triangle edge or a trimming boundary): held at
-// its pass value, so that the linearised distance sqrt((r0 + J x)^2 + across2) is the exact
-// distance at x = 0.
-struct LinearisedPass {
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  std::vector<Vector6d> jacobian;
-  std::vector<double> r0, across2;
-  std::vector<uint8_t> found, in_fit;  // in_fit: may enter the fit (not on a face boundary)
-};
-
-LinearisedPass Linearise(const std::vector<Eigen::Vector3d>& refine, const RigidTransform& pose,
-                         const std::vector<SurfacePoint>& hits) {
-  LinearisedPass lp;
-  const size_t n = refine.size();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  size_t count = 0;
-  for (size_t i = 0; i < n; ++i) {
-    if (hits[i].found) sum += hits[i].point, ++count;
-  }
-  lp.centre = count ? Eigen::Vector3d(sum / static_cast<double>(count)) : Eigen::Vector3d::Zero();
-  lp.jacobian.resize(n);
-  lp.r0.assign(n, kInf);
-  lp.across2.assign(n, 0.0);
-  lp.found.assign(n, 0);
-  lp.in_fit.assign(n, 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t i = range.begin(); i != range.end(); ++i) {
-      const SurfacePoint& h = hits[i];
-      if (!h.found) continue;
-      const Eigen::Vector3d x = pose * refine[i];
-      lp.jacobian[i].head<3>() = (x - lp.centre).cross(h.normal);
-      lp.jacobian[i].tail<3>() = h.normal;
-      lp.r0[i] = h.normal.dot(x - h.point);
-      lp.across2[i] = std::max(0.0, h.distance_mm * h.distance_mm - lp.r0[i] * lp.r0[i]);
-      lp.found[i] = 1;
-      lp.in_fit[i] = h.on_boundary ? 0 : 1;
-    }
-  });
-  return lp;
-}
-
-double MedianSquared(std::vector<double> d) {
-  if (d.empty()) return kInf;
-  const size_t k = d.size() / 2;
-  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
-  return d[k] * d[k];
-}
+// Floor of the scale in thresholds, mm: a noise-free synthetic scan fitted exactly has s = 0.
+constexpr double kMinScaleMm = 1e-9;
+// Fewest weighted pairs a step is solved from: 6 degrees of freedom plus one.
+constexpr size_t kMinFitPairs = 7;
 
 // Largest motion of the part under delta (CAD frame): the shift of its centre plus the turn
 // over its RMS radius rho.
@@ -86,6 +40,9 @@ bool InlierRefinementOptions::Check(std::string* error) const {
   if (!(inlier_factor > 0.0) || !std::isfinite(inlier_factor)) return fail("inlier_factor", inlier_factor, "> 0");
   if (max_passes < 1) return fail("max_passes", max_passes, ">= 1");
   if (max_rounds_per_pass < 1) return fail("max_rounds_per_pass", max_rounds_per_pass, ">= 1");
+  if (!(tukey_factor > 0.0 && tukey_factor <= 2.0 * inlier_factor)) {
+    return fail("tukey_factor", tukey_factor, "in (0, 2 inlier_factor] (the passes search to 2 inlier_factor s)");
+  }
   if (!(coarse_settle_fraction > 0.0) || !std::isfinite(coarse_settle_fraction)) {
     return fail("coarse_settle_fraction", coarse_settle_fraction, "finite and > 0");
   }
@@ -97,7 +54,8 @@ bool InlierRefinementOptions::Check(std::string* error) const {
 
 InlierRefinementResult RefineOnInliers(const InlierRefinementOptions& o, const SurfaceModel& coarse,
                                        const SurfaceModel& fine, const std::vector<Eigen::Vector3d>& refine,
-                                       const RigidTransform& start, double start_scale_mm, Progress* progress) {
+                                       const RigidTransform& start, double start_scale_mm, const FaceMask& fit_faces,
+                                       Progress* progress) {
   InlierRefinementResult res;
   res.cad_from_scan = start;
   double s = start_scale_mm;
@@ -106,12 +64,9 @@ InlierRefinementResult RefineOnInliers(const InlierRefinementOptions& o, const S
   Eigen::Vector3d centre_in_scan = Eigen::Vector3d::Zero();
   for (const auto& p : refine) centre_in_scan += p;
   centre_in_scan /= static_cast<double>(std::max<size_t>(1, n));
-  // Inliers of the last selection: the next round's s is the robust scale of their distances
-  // (Rousseeuw's formula; it shrinks to the noise level as the inliers stop containing
-  // outliers), computed before the next selection.
-  std::vector<uint8_t> inlier;
-  std::vector<double> r(n), previous;
+  std::vector<double> r(n), majority;
   std::vector<Eigen::Vector3d> moved(n);
+  std::vector<uint8_t> counts(n, 0);  // found, on a fitted face: in the scale and the fit
   const int num_phases = &fine == &coarse ? 1 : 2;
   for (int phase = 0; phase < num_phases; ++phase) {
     const SurfaceModel& surface = phase == 0 ? coarse : fine;
@@ -124,63 +79,58 @@ InlierRefinementResult RefineOnInliers(const InlierRefinementOptions& o, const S
         return res;
       }
       // Searched to twice the inlier threshold: s may grow a little from one pass to the next.
-      const double radius = 2.0 * std::max(o.inlier_factor * s, 1e-9);
+      const double radius = 2.0 * std::max(o.inlier_factor * s, kMinScaleMm);
       const RigidTransform pass_pose = res.cad_from_scan;
       tbb::parallel_for(size_t{0}, n, [&](size_t i) { moved[i] = pass_pose * refine[i]; });
       surface.Closest(moved, radius, &res.hits);
       res.search_radius_mm = radius;
       ++res.passes;
       const LinearisedPass lp = Linearise(refine, pass_pose, res.hits);
-      // Rounds on this pass's linearised distances, from the pass pose (x = 0). Each round's
-      // inlier set is chosen at a pose that is still off and so favours points agreeing with
-      // it: one round only goes part of the way (about a factor 3-4), which is why the rounds
-      // repeat; they stop when a step moves the part by less than a tenth of the settling
-      // distance. The linearisation errs by about motion^2 / (2 x radius of curvature), ~1e-6
-      // mm for a 0.005 mm motion on a 10 mm radius, and the next pass removes it: the
-      // refinement only ends after a pass whose rounds barely move the part (< settle * s),
-      // where the linearised distances are the exact ones to ~1e-11 mm.
+      for (size_t i = 0; i < n; ++i) counts[i] = lp.found[i] && FaceTakesPart(fit_faces, lp.face_id[i]);
+      // Rounds of iteratively reweighted least squares on this pass's linearised distances,
+      // from the pass pose (x = 0): each round takes the majority's scale s of the current
+      // distances (robust_scale.h: at most half the points may lie anywhere, and s does not
+      // grow with them) and Tukey weights within tukey_factor * s. Weights chosen at a pose
+      // that is still off favour the points agreeing with it: one round only goes part of the
+      // way (about a factor 3-4), which is why the rounds repeat; they stop when a step moves
+      // the part by less than a tenth of the settling distance. The linearisation errs by about
+      // motion^2 / (2 x radius of curvature), ~1e-6 mm for a 0.005 mm motion on a 10 mm
+      // radius, and the next pass removes it: the refinement only ends after a pass whose
+      // rounds barely move the part (< settle * s), where the linearised distances are the
+      // exact ones to ~1e-11 mm.
       Vector6d x = Vector6d::Zero();
       double pass_scale = s;
-      std::vector<uint8_t> pass_inlier;
       RigidTransform delta;  // D(x) about lp.centre
       bool stuck = false;
       for (int round = 0; round <= o.max_rounds_per_pass; ++round) {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
           for (size_t i = range.begin(); i != range.end(); ++i) {
-            if (!lp.found[i]) {
-              r[i] = kInf;
-              continue;
-            }
-            const double along = lp.r0[i] + lp.jacobian[i].dot(x);
-            r[i] = round == 0 ? res.hits[i].distance_mm : std::sqrt(along * along + lp.across2[i]);
+            r[i] = round == 0 ? (lp.found[i] ? res.hits[i].distance_mm : kInf) : lp.Distance(i, x);
           }
         });
-        if (!inlier.empty()) {
-          previous.clear();
-          for (size_t i = 0; i < n; ++i) {
-            if (inlier[i]) previous.push_back(r[i]);
-          }
-          s = RobustScale(MedianSquared(previous), previous.size());
+        majority.clear();
+        for (size_t i = 0; i < n; ++i) {
+          if (counts[i]) majority.push_back(r[i]);
         }
+        s = MajorityScale(majority, o.inlier_factor);
         if (round == 0) pass_scale = s;
-        if (round == o.max_rounds_per_pass) break;
-        const double t = std::max(o.inlier_factor * s, 1e-9);
-        inlier.assign(n, 0);
-        for (size_t i = 0; i < n; ++i) inlier[i] = r[i] <= t ? 1 : 0;
-        if (round == 0) pass_inlier = inlier;
+        if (round == o.max_rounds_per_pass || !std::isfinite(s)) break;
+        const double c = std::max(o.tukey_factor * s, kMinScaleMm);
         // Pairs on a face boundary stay out of the fit (Turk and Levoy's boundary rejection):
-        // clutter touching the part (a fixture plane flush with a face) projects there.
+        // clutter touching the part (a fixture plate flush with a face) projects there.
         // Fixed blocks, fixed reduction order: the same sums, and pose, on every run.
         PointToPlaneSystem system = tbb::parallel_deterministic_reduce(
             tbb::blocked_range<size_t>(0, n, 4096), PointToPlaneSystem(lp.centre),
             [&](const tbb::blocked_range<size_t>& range, PointToPlaneSystem acc) {
               for (size_t i = range.begin(); i != range.end(); ++i) {
-                if (!inlier[i] || !lp.in_fit[i]) continue;
+                if (!counts[i] || !lp.in_fit[i]) continue;
+                const double w = TukeyWeight(r[i], c);
+                if (!(w > 0.0)) continue;
                 const Vector6d& j = lp.jacobian[i];
-                acc.jtj.selfadjointView<Eigen::Upper>().rankUpdate(j, 1.0);
-                acc.jtr += lp.r0[i] * j;
-                acc.sum_w += 1.0;
-                acc.sum_wr2 += lp.r0[i] * lp.r0[i];
+                acc.jtj.selfadjointView<Eigen::Upper>().rankUpdate(j, w);
+                acc.jtr += w * lp.r0[i] * j;
+                acc.sum_w += w;
+                acc.sum_wr2 += w * lp.r0[i] * lp.r0[i];
                 ++acc.count;
               }
               return acc;
@@ -189,9 +139,9 @@ InlierRefinementResult RefineOnInliers(const InlierRefinementOptions& o, const S
               a.Merge(b);
               return a;
             });
-        // system is sum (r0 + J x)^2 at x = 0: its solution is the pose of least squares on
-        // this inlier set, not a step from the previous round's.
-        if (system.count < 7 || !SolvePointToPlaneParameters(system, &x)) {
+        // system is sum w (r0 + J x)^2 at x = 0: its solution is the weighted least-squares
+        // pose for these weights, not a step from the previous round's.
+        if (system.count < kMinFitPairs || !SolvePointToPlaneParameters(system, &x)) {
           stuck = round == 0;
           break;
         }
@@ -211,7 +161,6 @@ InlierRefinementResult RefineOnInliers(const InlierRefinementOptions& o, const S
         if (final_phase) {
           res.cad_from_scan = pass_pose;
           s = pass_scale;
-          inlier.swap(pass_inlier);
         }
         res.converged = true;
         break;

@@ -1,10 +1,11 @@
 #pragma once
-// Least-squares refinement on the inliers after the LMedS stage (paper §4 step 3): rounds of
-// (select the points within inlier_factor * s, one point-to-plane step on them), on the
-// tessellation and then on the exact surface. Closest-point passes are the expensive part, so
-// between two passes the rounds run on the linearised distances of the last pass (its foot
-// points and tangent planes) until they settle; a pass is then repeated at the new pose, and
-// the refinement ends when the rounds after a pass no longer move the part.
+// Robust least-squares refinement after the LMedS stage (paper §4 step 3, as an M-estimator):
+// rounds of (the majority's scale s, Tukey weights within tukey_factor * s, one weighted
+// point-to-plane step), on the tessellation and then on the exact surface. Closest-point
+// passes are the expensive part, so between two passes the rounds run on the linearised
+// distances of the last pass (its foot points and tangent planes) until they settle; a pass is
+// then repeated at the new pose, and the refinement ends when the rounds after a pass no
+// longer move the part.
 
 #include <Eigen/Core>
 #include <limits>
@@ -18,8 +19,12 @@
 namespace cadinspect {
 
 struct InlierRefinementOptions {
-  // Inliers: distance <= inlier_factor * s, s the robust scale (mm) of the previous inliers.
+  // Inliers: distance <= inlier_factor * s, s the majority's scale (robust_scale.h, mm); the
+  // passes search to 2 inlier_factor * s.
   double inlier_factor = 2.5;
+  // Tukey's biweight constant c in units of s: weights fall to 0 at c s. 4.685 gives 95 %
+  // efficiency on Gaussian noise, and a 0.3 mm offset at 0.025 mm noise (12 s) no weight.
+  double tukey_factor = 4.685;
   // Most closest-point passes per surface; hitting it ends the refinement unconverged.
   int max_passes = 20;
   // Most linearised rounds (inlier selection + point-to-plane step) after one pass.
@@ -37,7 +42,7 @@ struct InlierRefinementOptions {
 
 struct InlierRefinementResult {
   RigidTransform cad_from_scan;  // the pose of the last pass
-  double scale_mm = std::numeric_limits<double>::infinity();  // s of the inliers at that pass
+  double scale_mm = std::numeric_limits<double>::infinity();  // the majority's s at that pass
   int iterations = 0;      // point-to-plane steps, all rounds and surfaces
   int passes = 0;          // closest-point passes over the refinement set, all surfaces
   bool converged = false;  // the final surface settled within max_passes
@@ -49,10 +54,11 @@ struct InlierRefinementResult {
 };
 
 // refine: scan points (scan frame) to refine on; start: pose after the LMedS stage, with s
-// start_scale_mm. fine may be &coarse (one surface only). Never throws.
+// start_scale_mm. fine may be &coarse (one surface only). Only points whose foot lies on a face
+// of fit_faces take part in the scale and the fit (empty: every face). Never throws.
 InlierRefinementResult RefineOnInliers(const InlierRefinementOptions& options, const SurfaceModel& coarse,
                                        const SurfaceModel& fine, const std::vector<Eigen::Vector3d>& refine,
                                        const RigidTransform& start, double start_scale_mm,
-                                       Progress* progress = nullptr);
+                                       const FaceMask& fit_faces = FaceMask(), Progress* progress = nullptr);
 
 }  // namespace cadinspect

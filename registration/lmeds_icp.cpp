@@ -65,11 +65,6 @@ double QuantileSquaredDistance(const SurfaceModel& surface, const std::vector<Ei
   return d2[k];
 }
 
-double RobustScale(double median_squared_mm2, size_t n) {
-  const double correction = n > 6 ? 1.0 + 5.0 / (static_cast<double>(n) - 6.0) : 2.0;
-  return 1.4826 * correction * std::sqrt(std::max(0.0, median_squared_mm2));
-}
-
 double OutlierFreeSampleProbability(double inlier_fraction, int sample_size) {
   return std::pow(std::clamp(inlier_fraction, 0.0, 1.0), sample_size);
 }

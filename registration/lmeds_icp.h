@@ -13,6 +13,7 @@
 #include "common/rigid_transform.h"
 #include "common/rng.h"
 #include "registration/icp.h"
+#include "registration/robust_scale.h"
 
 namespace cadinspect {
 
@@ -51,9 +52,6 @@ struct LmedsResult {
 double QuantileSquaredDistance(const SurfaceModel& surface, const std::vector<Eigen::Vector3d>& points,
                                const RigidTransform& cad_from_scan, double quantile,
                                double max_distance_mm = std::numeric_limits<double>::infinity());
-
-// Rousseeuw and Leroy's LMedS scale: s = 1.4826 (1 + 5 / (n - 6)) sqrt(median r^2), n > 6.
-double RobustScale(double median_squared_mm2, size_t n);
 
 // w^N_S, the probability that a subsample of N_S points holds no outlier at inlier fraction w,
 // and 1 - (1 - w^N_S)^N_T, that at least one of N_T does.

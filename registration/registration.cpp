@@ -17,21 +17,16 @@
 #include "common/file_parse.h"
 #include "common/logging.h"
 #include "registration/coarse_alignment.h"
-#include "registration/icp.h"
-#include "registration/inlier_refinement.h"
 #include "registration/lmeds_icp.h"
 #include "registration/point_to_plane.h"
 #include "registration/pose_covariance.h"
+#include "registration/register_attempt.h"
 #include "registration/surface_model.h"
 
 namespace cadinspect {
 namespace {
 
-// Floor of every inlier threshold, mm: a zero scale (a noise-free synthetic scan fitted
-// exactly) must not reject every point.
-constexpr double kMinThresholdMm = 1e-9;
-// Fewest pairs a rigid fit is attempted on: 6 degrees of freedom plus one, so that it is
-// overdetermined.
+// Fewest points a registration is attempted on: 6 degrees of freedom plus one.
 constexpr size_t kMinFitPairs = 7;
 // Points per block of the final figures' deterministic reductions: fixed blocks and a fixed
 // reduction order make the sums, and so the files, independent of the thread count.
@@ -45,99 +40,12 @@ std::string Mm(double v) {
   return b;
 }
 
-std::vector<Eigen::Vector3d> Gather(const std::vector<Eigen::Vector3d>& points, const std::vector<size_t>& idx) {
-  std::vector<Eigen::Vector3d> out(idx.size());
-  for (size_t i = 0; i < idx.size(); ++i) out[i] = points[idx[i]];
-  return out;
-}
-
-std::vector<double> Distances(const SurfaceModel& surface, const std::vector<Eigen::Vector3d>& points,
-                              const RigidTransform& pose, double max_distance_mm,
-                              std::vector<SurfacePoint>* hits_out = nullptr) {
-  std::vector<Eigen::Vector3d> moved(points.size());
-  for (size_t i = 0; i < points.size(); ++i) moved[i] = pose * points[i];
-  std::vector<SurfacePoint> hits;
-  surface.Closest(moved, max_distance_mm, &hits);
-  std::vector<double> d(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    d[i] = hits[i].found ? hits[i].distance_mm : std::numeric_limits<double>::infinity();
-  }
-  if (hits_out) hits_out->swap(hits);
-  return d;
-}
-
-// One registration from a starting pose: LMedS stage, then least-squares rounds on the inliers.
-struct Attempt {
-  RigidTransform pose;
-  double lmeds_score_mm2 = std::numeric_limits<double>::infinity();
-  int lmeds_trials = 0;
-  double scale_mm = std::numeric_limits<double>::infinity();
-  int iterations = 0;
-  bool converged = false;
-  bool cancelled = false;
-  double lmeds_seconds = 0.0;
-  double refine_seconds = 0.0;
-  // The refinement's last pass on the final surface, at pose (empty unless it converged there):
-  // refine_hits[k] of the refinement set's point k, searched to refine_radius_mm.
-  std::vector<SurfacePoint> refine_hits;
-  double refine_radius_mm = 0.0;
-};
-
 double SecondsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, const SurfaceModel& fine,
-                     const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& score,
-                     const std::vector<Eigen::Vector3d>& refine, const RigidTransform& start, Rng* rng,
-                     Progress* progress) {
-  Attempt a;
-  const auto lmeds_start = std::chrono::steady_clock::now();
-  const LmedsResult lmeds = RunLmedsIcp(o.lmeds, coarse, points, score, start, rng, progress);
-  a.lmeds_seconds = SecondsSince(lmeds_start);
-  const auto refine_start = std::chrono::steady_clock::now();
-  a.pose = lmeds.cad_from_scan;
-  a.lmeds_score_mm2 = lmeds.score_mm2;
-  a.lmeds_trials = lmeds.trials;
-  a.cancelled = lmeds.cancelled;
-  if (a.cancelled || !std::isfinite(lmeds.score_mm2)) return a;
-  // Paper §4.1: s from the LMedS median over the whole (scoring) set.
-  double s = RobustScale(lmeds.score_mm2, score.size());
-  // Paper §4 step 3: least-squares (Horn, point-to-point) ICP on the inliers, on a subset:
-  // up to inlier_icp_max_points random inliers, taken from the scoring set (itself a random
-  // subset).
-  {
-    const double threshold = std::max(o.lmeds.inlier_factor * s, kMinThresholdMm);
-    const std::vector<double> d = Distances(coarse, score, a.pose, threshold);
-    std::vector<Eigen::Vector3d> p2p;
-    for (size_t i = 0; i < score.size(); ++i) {
-      if (d[i] <= threshold) p2p.push_back(score[i]);
-    }
-    if (p2p.size() >= kMinFitPairs) {
-      const size_t most = static_cast<size_t>(o.inlier_icp_max_points);
-      if (p2p.size() > most) p2p = Gather(p2p, SampleIndices(p2p.size(), most, rng));
-      a.pose = RunIcp(o.inlier_icp, IcpMetric::kPointToPoint, coarse, p2p, a.pose).cad_from_scan;
-    }
-  }
-  // Then rounds of (select inliers, one point-to-plane step on them) on the tessellation and
-  // the exact surface (registration/inlier_refinement.h).
-  InlierRefinementResult refined = RefineOnInliers(o.refinement, coarse, fine, refine, a.pose, s, progress);
-  a.cancelled = refined.cancelled;
-  if (a.cancelled) return a;
-  a.pose = refined.cad_from_scan;
-  a.converged = refined.converged;
-  a.iterations = refined.iterations;
-  s = refined.scale_mm;
-  if (refined.converged) {
-    a.refine_hits.swap(refined.hits);
-    a.refine_radius_mm = refined.search_radius_mm;
-  }
-  a.scale_mm = s;
-  a.refine_seconds = SecondsSince(refine_start);
-  return a;
-}
-
-// The closest exact-surface point of every point within radius_mm at a.pose, as pointers into
+// The closest exact-surface point of every point within radius_mm at a.pose on a face the pose
+// was fitted on (a.fit_faces), as pointers into
 // a.refine_hits (the refinement's last pass, at this pose, when it searched at least as far:
 // the same projections) and into *rest (a new pass over the other points). Null: none found.
 std::vector<const SurfacePoint*> HitsOfAll(const SurfaceModel& fine, const std::vector<Eigen::Vector3d>& points,
@@ -153,7 +61,7 @@ std::vector<const SurfacePoint*> HitsOfAll(const SurfaceModel& fine, const std::
     for (size_t k = 0; k < refine_index.size(); ++k) {
       known[refine_index[k]] = 1;
       const SurfacePoint& h = a.refine_hits[k];
-      if (h.found && h.distance_mm <= radius_mm) out[refine_index[k]] = &h;
+      if (h.found && h.distance_mm <= radius_mm && FaceTakesPart(a.fit_faces, h.face_id)) out[refine_index[k]] = &h;
     }
   }
   std::vector<size_t> todo;
@@ -165,7 +73,8 @@ std::vector<const SurfacePoint*> HitsOfAll(const SurfaceModel& fine, const std::
   tbb::parallel_for(size_t{0}, todo.size(), [&](size_t k) { moved[k] = a.pose * points[todo[k]]; });
   fine.Closest(moved, radius_mm, rest);
   for (size_t k = 0; k < todo.size(); ++k) {
-    if ((*rest)[k].found && (*rest)[k].distance_mm <= radius_mm) out[todo[k]] = &(*rest)[k];
+    const SurfacePoint& h = (*rest)[k];
+    if (h.found && h.distance_mm <= radius_mm && FaceTakesPart(a.fit_faces, h.face_id)) out[todo[k]] = &h;
   }
   return out;
 }
@@ -187,6 +96,10 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
   s->lmeds_trials += a.lmeds_trials;
   s->iterations = a.iterations;
   s->robust_scale_mm = a.scale_mm;
+  s->high_breakdown_median_mm = a.high_breakdown_median_mm;
+  s->high_breakdown_subsets += a.high_breakdown_subsets;
+  s->alignment_face_ids = o.alignment_face_ids;
+  s->excluded_faces = a.excluded_faces;
   s->termination = a.converged ? Termination::kConverged : Termination::kIterationLimit;
   const double threshold = o.refinement.inlier_factor * a.scale_mm;
   std::vector<SurfacePoint> rest;

@@ -11,9 +11,11 @@
 #include "common/progress.h"
 #include "common/rigid_transform.h"
 #include "registration/coarse_alignment.h"
+#include "registration/face_offsets.h"
 #include "registration/icp.h"
 #include "registration/inlier_refinement.h"
 #include "registration/lmeds_icp.h"
+#include "registration/minimal_subset_lmeds.h"
 
 namespace cadinspect {
 
@@ -76,10 +78,18 @@ struct RegistrationOptions {
   // At most this many random inliers enter that ICP: it only needs to bring the pose within
   // the refinement's reach, which the point-to-plane rounds then take to the noise level.
   int inlier_icp_max_points = 5000;
-  // Rounds of (inlier selection, one point-to-plane step) on the tessellation and again on the
-  // exact surface (inlier_refinement.h); the final inliers are the points within
-  // refinement.inlier_factor * s of its last scale s.
+  // The high-breakdown stage that follows (minimal_subset_lmeds.h): the majority's pose and
+  // scale whatever the LMedS median let in.
+  MinimalSubsetOptions high_breakdown;
+  // The M-estimator: rounds of (the majority's scale s, Tukey weights, one point-to-plane step)
+  // on the tessellation and again on the exact surface (inlier_refinement.h); the final inliers
+  // are the points within refinement.inlier_factor * s of its last scale s.
   InlierRefinementOptions refinement;
+  // Faces whose points sit together off the surface leave the fit (face_offsets.h).
+  FaceExclusionOptions exclusion;
+  // CAD faces (1-based ids) the pose is fitted on, as for a datum alignment; empty: every face.
+  // Points on other faces are measured, not aligned on.
+  std::vector<int> alignment_face_ids;
   // Points of the scan used by the point-to-point and point-to-plane iterations (0: all). The
   // covariance, inlier mask and residuals always use every point.
   int max_refinement_points = 200000;
@@ -142,6 +152,8 @@ struct RegistrationSummary {
   int coarse_candidates = 0;     // starting poses tried by the coarse stage (far-off ones stop early)
   int lmeds_trials = 0;          // subsample ICP runs done
   double lmeds_median_mm = 0.0;  // sqrt(quantile of r^2) of the best LMedS candidate (paper's MS)
+  int high_breakdown_subsets = 0;          // minimal subsets tried (all attempts)
+  double high_breakdown_median_mm = 0.0;   // median distance of the near points after that stage
   int iterations = 0;            // ICP iterations of the final refinement (all rounds)
   bool exact_surface = false;    // the final refinement used the exact NURBS
 
@@ -149,13 +161,18 @@ struct RegistrationSummary {
   std::vector<uint8_t> inlier_mask;
   size_t num_inliers = 0;
   double inlier_fraction = 0.0;     // num_inliers / num_finite_points
-  double robust_scale_mm = 0.0;     // s of the last refinement round
+  double robust_scale_mm = 0.0;     // the majority's s in the last refinement round (robust_scale.h)
   double median_residual_mm = 0.0;  // median |distance| of the inliers to the CAD
   double rms_residual_mm = 0.0;     // RMS distance of the inliers
   // Probability that one random N_S subsample is outlier-free for the measured inlier
   // fraction w (w^N_S), and that at least one of the N_T trials was (1 - (1 - w^N_S)^N_T).
   double outlier_free_sample_probability = 0.0;
   double outlier_free_trial_probability = 0.0;
+
+  // Faces the pose was fitted on (empty: every face) and the faces left out of the fit as
+  // defects ("excluded from alignment"), with their offsets against the final pose.
+  std::vector<int> alignment_face_ids;
+  std::vector<FaceOffset> excluded_faces;
 
   // Uncertainty of the pose, parametrised as a small perturbation applied in the CAD frame
   // about covariance_centre_in_cad: p -> c + (I + [omega]x)(p - c) + tau, x = (omega rad, tau mm).

@@ -39,6 +39,8 @@ void ToJson(const RegistrationSummary& s, nlohmann::json* out) {
   j["robust_scale_mm"] = Number(s.robust_scale_mm);
   j["lmeds_median_mm"] = Number(s.lmeds_median_mm);
   j["lmeds_trials"] = s.lmeds_trials;
+  j["high_breakdown_subsets"] = s.high_breakdown_subsets;
+  j["high_breakdown_median_mm"] = Number(s.high_breakdown_median_mm);
   j["outlier_free_sample_probability"] = s.outlier_free_sample_probability;
   j["outlier_free_trial_probability"] = s.outlier_free_trial_probability;
   j["iterations"] = s.iterations;
@@ -58,6 +60,12 @@ void ToJson(const RegistrationSummary& s, nlohmann::json* out) {
   nlohmann::json ev = nlohmann::json::array();
   for (int k = 0; k < 6; ++k) ev.push_back(s.relative_eigenvalues(k));
   j["relative_eigenvalues"] = ev;
+  j["alignment_faces"] = s.alignment_face_ids;
+  nlohmann::json excluded = nlohmann::json::array();
+  for (const FaceOffset& f : s.excluded_faces) {
+    excluded.push_back({{"face_id", f.face_id}, {"offset_mm", f.offset_mm}, {"points", f.points}, {"share", f.share}});
+  }
+  j["excluded_from_alignment"] = excluded;
   j["scan_extent_mm"] = s.scan_extent_mm;
   j["cad_extent_mm"] = s.cad_extent_mm;
 }

@@ -86,7 +86,12 @@ bool RegistrationOptions::Check(std::string* error) const {
   }
   if (!nested("inlier_icp", inlier_icp.Check(&e), e)) return false;
   if (inlier_icp_max_points < 7) return fail("inlier_icp_max_points", inlier_icp_max_points, ">= 7");
+  if (!nested("high_breakdown", high_breakdown.Check(&e), e)) return false;
   if (!nested("refinement", refinement.Check(&e), e)) return false;
+  if (!nested("exclusion", exclusion.Check(&e), e)) return false;
+  for (int id : alignment_face_ids) {
+    if (id < 1) return fail("alignment_face_ids", id, "1-based face ids");
+  }
   if (max_refinement_points != 0 && max_refinement_points < 100) {
     return fail("max_refinement_points", max_refinement_points, "0 (all) or >= 100");
   }
@@ -140,6 +145,14 @@ std::string RegistrationSummary::FullReport() const {
       << "extent scan / CAD:      " << Num(scan_extent_mm) << " mm / " << Num(cad_extent_mm) << " mm\n"
       << "coarse alignment:       " << (coarse_alignment_run ? "yes, " + std::to_string(coarse_candidates) + " candidates" : std::string("no")) << "\n"
       << "LMedS trials:           " << lmeds_trials << ", best sqrt(median r^2) " << Num(lmeds_median_mm) << " mm\n"
+      << "high-breakdown stage:   " << high_breakdown_subsets << " minimal subsets, median distance "
+      << Num(high_breakdown_median_mm) << " mm\n"
+      << "excluded from fit:     ";
+  if (excluded_faces.empty()) out << " none";
+  for (const FaceOffset& f : excluded_faces) {
+    out << " face " << f.face_id << " (" << Num(f.offset_mm) << " mm, " << Num(100.0 * f.share, 3) << " %)";
+  }
+  out << "\n"
       << "outlier-free subsample: " << Num(outlier_free_sample_probability, 3) << " per trial, "
       << Num(outlier_free_trial_probability, 3) << " over all trials\n"
       << "final ICP iterations:   " << iterations << (exact_surface ? " (exact NURBS)" : " (tessellation)") << "\n"

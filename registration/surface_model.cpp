@@ -47,6 +47,7 @@ class MeshSurface : public SurfaceModel {
     const Mesh& mesh = index.mesh();
     normals_.resize(mesh.num_triangles());
     for (size_t t = 0; t < mesh.num_triangles(); ++t) normals_[t] = mesh.TriangleNormal(t);
+    for (int id : mesh.triangle_face_id) num_faces_ = std::max(num_faces_, id);
   }
   void Closest(const std::vector<Eigen::Vector3d>& points, double max_distance_mm,
                std::vector<SurfacePoint>* out) const override {
@@ -57,16 +58,18 @@ class MeshSurface : public SurfaceModel {
     for (size_t i = 0; i < points.size(); ++i) {
       const ClosestPointHit& h = hits[i];
       if (!h.found()) continue;
-      (*out)[i] = {h.point, normals_[static_cast<size_t>(h.triangle)], h.distance, true};
+      (*out)[i] = {h.point, normals_[static_cast<size_t>(h.triangle)], h.distance, true, false, h.face_id};
     }
   }
   Eigen::AlignedBox3d BoundingBox() const override { return index_.mesh().BoundingBox(); }
   std::vector<Eigen::Vector3d> SamplePoints(size_t count, uint64_t seed) const override {
     return SampleMeshSurface(index_.mesh(), count, seed);
   }
+  int NumFaces() const override { return num_faces_; }
 
  private:
   const MeshIndex& index_;
+  int num_faces_ = 0;
   std::vector<Eigen::Vector3d> normals_;
 };
 

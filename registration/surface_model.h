@@ -23,7 +23,16 @@ struct SurfacePoint {
   // The point lies on a face's trimming boundary (exact surface only): the query point is
   // beside the face rather than over it, as clutter touching the part is.
   bool on_boundary = false;
+  // 1-based CAD face of the closest point (0: the surface has no faces).
+  int face_id = 0;
 };
+
+// Which CAD faces take part in a fit: mask[face_id] != 0 (empty: every face; a face id beyond
+// the mask, and 0 for a surface without faces, takes part).
+using FaceMask = std::vector<uint8_t>;
+inline bool FaceTakesPart(const FaceMask& mask, int face_id) {
+  return mask.empty() || face_id <= 0 || static_cast<size_t>(face_id) >= mask.size() || mask[face_id] != 0;
+}
 
 class SurfaceModel {
  public:
@@ -37,6 +46,8 @@ class SurfaceModel {
   // Points spread over the surface, mm (for the coarse alignment's principal axes):
   // at least `count` of them, area-weighted.
   virtual std::vector<Eigen::Vector3d> SamplePoints(size_t count, uint64_t seed) const = 0;
+  // Largest face id a SurfacePoint can carry (0: the surface has no faces).
+  virtual int NumFaces() const = 0;
 };
 
 // Area-weighted random points on a mesh's triangles (count of them; empty for a mesh without

@@ -31,3 +31,5 @@ cadinspect_add_test(registration register_command_test SOURCES register_command_
   DEPS cadinspect::registration registration_analytic_part nlohmann_json::nlohmann_json)
 cadinspect_add_test(registration scene_registration_test SOURCES scene_registration_test.cpp cad_part.cpp scene_fixture.cpp
   DEPS cadinspect::registration cadinspect::acquisition registration_analytic_part)
+cadinspect_add_test(registration face_offsets_test SOURCES face_offsets_test.cpp
+  DEPS cadinspect::registration registration_analytic_part)

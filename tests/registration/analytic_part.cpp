@@ -121,11 +121,11 @@ void AnalyticSurface::Closest(const std::vector<Eigen::Vector3d>& points, double
   out->assign(points.size(), SurfacePoint{});
   tbb::parallel_for(size_t{0}, points.size(), [&](size_t i) {
     SurfacePoint best;
-    for (const Patch& patch : patches_) {
+    for (size_t k = 0; k < patches_.size(); ++k) {
       Eigen::Vector3d q, n;
-      patch.Closest(points[i], &q, &n);
+      patches_[k].Closest(points[i], &q, &n);
       const double d = (points[i] - q).norm();
-      if (d < best.distance_mm) best = {q, n, d, true};
+      if (d < best.distance_mm) best = {q, n, d, true, false, static_cast<int>(k + 1)};
     }
     if (best.distance_mm <= max_distance_mm) (*out)[i] = best;
   });
@@ -220,8 +220,13 @@ Scan MakeScan(const AnalyticSurface& part, const ScanSpec& spec, Rng* rng, std::
     const size_t k = std::min(scanned.size() - 1, static_cast<size_t>(std::upper_bound(
                                                       cumulative.begin(), cumulative.end(), a) - cumulative.begin()));
     const Patch& patch = *scanned[k];
-    const Eigen::Vector3d x = patch.Sample(rng);
+    Eigen::Vector3d x = patch.Sample(rng);
     if (patch.exclude_radius > 0 && (x - patch.exclude_centre).norm() < patch.exclude_radius) continue;
+    if (patch.offset_mm != 0.0) {
+      Eigen::Vector3d q, n;
+      patch.Closest(x, &q, &n);
+      x += patch.offset_mm * n;
+    }
     cad_points.push_back(x + spec.sigma_mm * Eigen::Vector3d(rng->Normal(), rng->Normal(), rng->Normal()));
     outlier.push_back(false);
   }

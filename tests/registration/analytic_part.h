@@ -29,6 +29,9 @@ struct Patch {
   // patch plane) are not sampled (where a boss or bump sits on the face).
   Eigen::Vector3d exclude_centre = Eigen::Vector3d::Zero();
   double exclude_radius = 0.0;
+  // Scans sample the patch moved this far along its outward normal, mm (a face machined too
+  // deep < 0, too high > 0); the surface itself stays nominal.
+  double offset_mm = 0.0;
 
   double Area() const;
   // Closest point on the patch and the unit normal there.
@@ -43,6 +46,7 @@ class AnalyticSurface : public SurfaceModel {
                std::vector<SurfacePoint>* out) const override;
   Eigen::AlignedBox3d BoundingBox() const override;
   std::vector<Eigen::Vector3d> SamplePoints(size_t count, uint64_t seed) const override;
+  int NumFaces() const override { return static_cast<int>(patches_.size()); }
   const std::vector<Patch>& patches() const { return patches_; }
 
  private:
