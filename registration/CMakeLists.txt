@@ -1,6 +1,7 @@
 cadinspect_add_library(NAME registration
   SOURCES
     coarse_alignment.cpp
+    defect_hypotheses.cpp
     face_offsets.cpp
     horn_fit.cpp
     icp.cpp

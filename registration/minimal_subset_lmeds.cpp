@@ -120,7 +120,7 @@ bool MinimalSubsetOptions::Check(std::string* error) const {
 
 MinimalSubsetResult RunMinimalSubsetLmeds(const MinimalSubsetOptions& o, const SurfaceModel& surface,
                                           const std::vector<Eigen::Vector3d>& points, const RigidTransform& start,
-                                          double search_radius_mm, Rng* rng) {
+                                          double search_radius_mm, const FaceMask& fit_faces, Rng* rng) {
   MinimalSubsetResult res;
   res.cad_from_scan = start;
   std::vector<Eigen::Vector3d> moved(points.size());
@@ -130,7 +130,7 @@ MinimalSubsetResult RunMinimalSubsetLmeds(const MinimalSubsetOptions& o, const S
   const LinearisedPass lp = Linearise(points, start, hits);
   std::vector<size_t> near;
   for (size_t i = 0; i < lp.size(); ++i) {
-    if (lp.in_fit[i]) near.push_back(i);
+    if (lp.in_fit[i] && FaceTakesPart(fit_faces, lp.face_id[i])) near.push_back(i);
   }
   res.near_points = near.size();
   if (near.size() <= static_cast<size_t>(kSubsetSize)) return res;

@@ -16,10 +16,9 @@
 
 #include "common/rigid_transform.h"
 #include "common/rng.h"
+#include "registration/surface_model.h"
 
 namespace cadinspect {
-
-class SurfaceModel;
 
 struct MinimalSubsetOptions {
   // Share of the near points that may be off (anything but the majority's surface) while the
@@ -57,10 +56,11 @@ struct MinimalSubsetResult {
 };
 
 // points: scan points (scan frame); start: pose to linearise at; search_radius_mm: how far a
-// point may lie from the surface at start to take part. Subsets are drawn with rng. The start
-// pose is returned unchanged when fewer than 7 points are near.
+// point may lie from the surface at start to take part; only points whose foot lies on a face
+// of fit_faces take part (empty: every face). Subsets are drawn with rng. The start pose is
+// returned unchanged when fewer than 7 points are near.
 MinimalSubsetResult RunMinimalSubsetLmeds(const MinimalSubsetOptions& options, const SurfaceModel& surface,
                                           const std::vector<Eigen::Vector3d>& points, const RigidTransform& start,
-                                          double search_radius_mm, Rng* rng);
+                                          double search_radius_mm, const FaceMask& fit_faces, Rng* rng);
 
 }  // namespace cadinspect

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "common/logging.h"
+#include "registration/defect_hypotheses.h"
 #include "registration/icp.h"
 #include "registration/inlier_refinement.h"
 #include "registration/lmeds_icp.h"
@@ -57,6 +58,58 @@ FaceMask Without(FaceMask base, const std::vector<int>& excluded, int num_faces)
   return base;
 }
 
+// One explanation of the scan: a pose fitted without some faces, and every face's offset there.
+struct Fit {
+  RigidTransform pose;
+  double scale_mm = std::numeric_limits<double>::infinity();
+  std::vector<int> excluded;  // sorted face ids
+  std::vector<FaceOffset> offsets;
+  InlierRefinementResult refined;
+  int iterations = 0;
+};
+
+// The M-estimator on fit_points from start (scale s) without the faces of excluded, then rounds
+// of (measure every face on score, exclude those whose points sit together off the surface,
+// refit on the rest) until the excluded set settles (face_offsets.h). first may be &fine.
+Fit Refit(const RegistrationOptions& o, const SurfaceModel& first, const SurfaceModel& fine,
+          const std::vector<Eigen::Vector3d>& score, const std::vector<Eigen::Vector3d>& fit_points,
+          const RigidTransform& start, double s, const FaceMask& base, std::vector<int> excluded, Progress* progress) {
+  const int num_faces = fine.NumFaces();
+  Fit f;
+  f.refined = RefineOnInliers(o.refinement, first, fine, fit_points, start, s, Without(base, excluded, num_faces),
+                              progress);
+  f.iterations = f.refined.iterations;
+  for (int round = 0; !f.refined.cancelled && std::isfinite(f.refined.scale_mm); ++round) {
+    f.offsets = MeasureFaceOffsets(fine, score, f.refined.cad_from_scan, o.exclusion.search_distance_mm);
+    const std::vector<int> next = FacesToExclude(o.exclusion, f.offsets, excluded, f.refined.scale_mm, base);
+    if (next == excluded || round == o.exclusion.max_rounds) break;
+    excluded = next;
+    CI_LOG(kDebug) << "registration: " << excluded.size() << " face(s) excluded from the fit";
+    f.refined = RefineOnInliers(o.refinement, fine, fine, fit_points, f.refined.cad_from_scan, f.refined.scale_mm,
+                                Without(base, excluded, num_faces), progress);
+    f.iterations += f.refined.iterations;
+  }
+  f.pose = f.refined.cad_from_scan;
+  f.scale_mm = f.refined.scale_mm;
+  f.excluded = std::move(excluded);
+  return f;
+}
+
+std::vector<FaceOffset> ExcludedOffsets(const Fit& f) {
+  std::vector<FaceOffset> out;
+  for (const FaceOffset& x : f.offsets) {
+    if (std::binary_search(f.excluded.begin(), f.excluded.end(), x.face_id)) out.push_back(x);
+  }
+  return out;
+}
+
+// RMS displacement of the points between two poses, mm.
+double RmsDisplacement(const std::vector<Eigen::Vector3d>& points, const RigidTransform& a, const RigidTransform& b) {
+  double sum2 = 0.0;
+  for (const Eigen::Vector3d& p : points) sum2 += (a * p - b * p).squaredNorm();
+  return points.empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(points.size()));
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3d> Gather(const std::vector<Eigen::Vector3d>& points, const std::vector<size_t>& idx) {
@@ -98,46 +151,83 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
   }
   // Those inliers still hold whatever the LMedS median let in (a face machined 0.3 mm too deep
   // with 30 % of the points): minimal subsets find the majority's pose and its scale.
-  const MinimalSubsetResult hb = RunMinimalSubsetLmeds(o.high_breakdown, coarse, score, a.pose, judge_radius, rng);
+  const FaceMask base = AlignmentMask(o.alignment_face_ids, fine.NumFaces());
+  const MinimalSubsetResult hb =
+      RunMinimalSubsetLmeds(o.high_breakdown, coarse, score, a.pose, judge_radius, base, rng);
   a.high_breakdown_median_mm = hb.median_mm;
   a.high_breakdown_subsets = hb.subsets;
   if (std::isfinite(hb.scale_mm)) {
     a.pose = hb.cad_from_scan;
     s = hb.scale_mm;
   }
-  // The M-estimator on the tessellation and the exact surface (inlier_refinement.h).
-  const int num_faces = fine.NumFaces();
-  a.fit_faces = AlignmentMask(o.alignment_face_ids, num_faces);
-  InlierRefinementResult refined =
-      RefineOnInliers(o.refinement, coarse, fine, refine, a.pose, s, a.fit_faces, progress);
-  a.iterations = refined.iterations;
-  // Faces whose points sit together off the surface leave the fit and are measured against
-  // the pose fitted on the rest, until the excluded set settles (face_offsets.h).
-  std::vector<int> excluded;
-  std::vector<FaceOffset> offsets;
-  for (int round = 0; !refined.cancelled && std::isfinite(refined.scale_mm); ++round) {
-    offsets = MeasureFaceOffsets(fine, score, refined.cad_from_scan, o.exclusion.search_distance_mm);
-    const std::vector<int> next = FacesToExclude(o.exclusion, offsets, excluded, refined.scale_mm, a.fit_faces);
-    if (next == excluded || round == o.exclusion.max_rounds) break;
-    excluded = next;
-    CI_LOG(kDebug) << "registration: " << excluded.size() << " face(s) excluded from the fit";
-    refined = RefineOnInliers(o.refinement, fine, fine, refine, refined.cad_from_scan, refined.scale_mm,
-                              Without(AlignmentMask(o.alignment_face_ids, num_faces), excluded, num_faces),
-                              progress);
-    a.iterations += refined.iterations;
+  // The M-estimator on the tessellation and the exact surface (inlier_refinement.h), with the
+  // faces whose points sit together off the surface left out.
+  Fit best = Refit(o, coarse, fine, score, refine, a.pose, s, base, {}, progress);
+  a.iterations = best.iterations;
+  // When that fit leaves faces off, the largest faces are each tried as the defect instead
+  // (defect_hypotheses.h), on the scoring set: the high-breakdown stage without the face, the
+  // M-estimator and the exclusion rounds from there. All are scored at the first fit's scale.
+  if (!best.refined.cancelled && std::isfinite(best.scale_mm) &&
+      LeavesFacesOff(o.exclusion, best.offsets, best.excluded, best.scale_mm)) {
+    const double c = std::max(o.refinement.tukey_factor * best.scale_mm, kMinThresholdMm);
+    const double radius = o.exclusion.search_distance_mm;
+    std::vector<double> best_cost = ExplanationCosts(fine, score, best.pose, radius, ExcludedOffsets(best), c);
+    bool from_hypothesis = false;
+    std::vector<std::pair<Fit, std::vector<double>>> others;
+    for (int face : CandidateDefectFaces(o.defects, best.offsets, best.excluded, base)) {
+      const MinimalSubsetResult h = RunMinimalSubsetLmeds(o.high_breakdown, coarse, score, best.pose, judge_radius,
+                                                          Without(base, {face}, fine.NumFaces()), rng);
+      a.high_breakdown_subsets += h.subsets;
+      if (!std::isfinite(h.scale_mm)) continue;
+      Fit f = Refit(o, coarse, fine, score, score, h.cad_from_scan, h.scale_mm, base, {face}, progress);
+      a.iterations += f.iterations;
+      if (f.refined.cancelled) {
+        best.refined.cancelled = true;
+        break;
+      }
+      if (!std::isfinite(f.scale_mm) || f.excluded == best.excluded) continue;
+      std::vector<double> cost = ExplanationCosts(fine, score, f.pose, radius, ExcludedOffsets(f), c);
+      const CostDifference d = CompareCosts(cost, best_cost);
+      CI_LOG(kDebug) << "registration: face " << face << " as the defect: cost " << d.sum << " +- "
+                     << d.standard_error << " against the best so far";
+      if (d.sum < 0.0) {
+        others.emplace_back(std::move(best), std::move(best_cost));
+        best = std::move(f);
+        best_cost = std::move(cost);
+        from_hypothesis = true;
+      } else {
+        others.emplace_back(std::move(f), std::move(cost));
+      }
+    }
+    // Another explanation as good as the best, with a clearly different pose: the scan cannot
+    // tell which faces are the defects.
+    for (const auto& [f, cost] : others) {
+      const CostDifference d = CompareCosts(cost, best_cost);
+      if (d.sum <= o.defects.tie_sigmas * d.standard_error && f.excluded != best.excluded &&
+          RmsDisplacement(score, f.pose, best.pose) > best.scale_mm) {
+        a.ambiguous_defect = true;
+        a.alternative_pose = f.pose;
+        a.alternative_excluded = ExcludedOffsets(f);
+        break;
+      }
+    }
+    // The winner's pose from the scoring set, refitted on the refinement set.
+    if (from_hypothesis && !best.refined.cancelled) {
+      Fit f = Refit(o, fine, fine, score, refine, best.pose, best.scale_mm, base, best.excluded, progress);
+      a.iterations += f.iterations;
+      best = std::move(f);
+    }
   }
-  a.cancelled = refined.cancelled;
+  a.cancelled = best.refined.cancelled;
   if (a.cancelled) return a;
-  a.fit_faces = Without(a.fit_faces, excluded, num_faces);
-  for (const FaceOffset& f : offsets) {
-    if (std::binary_search(excluded.begin(), excluded.end(), f.face_id)) a.excluded_faces.push_back(f);
-  }
-  a.pose = refined.cad_from_scan;
-  a.converged = refined.converged;
-  a.scale_mm = refined.scale_mm;
-  if (refined.converged) {
-    a.refine_hits.swap(refined.hits);
-    a.refine_radius_mm = refined.search_radius_mm;
+  a.fit_faces = Without(base, best.excluded, fine.NumFaces());
+  a.excluded_faces = ExcludedOffsets(best);
+  a.pose = best.pose;
+  a.converged = best.refined.converged;
+  a.scale_mm = best.scale_mm;
+  if (best.refined.converged) {
+    a.refine_hits.swap(best.refined.hits);
+    a.refine_radius_mm = best.refined.search_radius_mm;
   }
   a.refine_seconds = SecondsSince(refine_start);
   return a;

@@ -33,6 +33,10 @@ struct Attempt {
   // as defects, with their offsets at pose.
   FaceMask fit_faces;
   std::vector<FaceOffset> excluded_faces;
+  // Another pose, leaving other faces out, explains the scan as well (defect_hypotheses.h).
+  bool ambiguous_defect = false;
+  RigidTransform alternative_pose;
+  std::vector<FaceOffset> alternative_excluded;
   // The refinement's last pass on the final surface, at pose (empty unless it converged there):
   // refine_hits[k] of the refinement set's point k, searched to refine_radius_mm.
   std::vector<SurfacePoint> refine_hits;

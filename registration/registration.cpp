@@ -40,6 +40,13 @@ std::string Mm(double v) {
   return b;
 }
 
+// " 3, 7" (or " none") for a message.
+std::string FaceList(const std::vector<FaceOffset>& faces) {
+  std::string out;
+  for (const FaceOffset& f : faces) out += (out.empty() ? " " : ", ") + std::to_string(f.face_id);
+  return out.empty() ? " none" : out;
+}
+
 double SecondsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -210,6 +217,23 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
     s->flags.push_back(RegistrationFlag::kNotConverged);
     why << "final refinement hit its pass cap; ";
   }
+  // Faces left out as defects are a minority by construction: carrying more than the share the
+  // high-breakdown stage tolerates off, they may as well be the reference and the rest off.
+  double excluded_share = 0.0;
+  for (const FaceOffset& f : a.excluded_faces) excluded_share += f.share;
+  if (excluded_share > o.high_breakdown.max_outlier_fraction || a.ambiguous_defect) {
+    s->flags.push_back(RegistrationFlag::kAmbiguousDefect);
+    if (a.ambiguous_defect) {
+      why << "the fit without face(s)" << FaceList(a.excluded_faces) << " and the one without face(s)"
+          << FaceList(a.alternative_excluded) << " explain the scan equally well; ";
+    } else {
+      why << "the face(s) left out of the fit," << FaceList(a.excluded_faces) << ", carry " << Mm(100.0 * excluded_share)
+          << " % of the points; ";
+    }
+  }
+  s->has_alternative = a.ambiguous_defect;
+  s->alternative_cad_from_scan = a.alternative_pose;
+  s->alternative_excluded_faces = a.alternative_excluded;
   std::ostringstream m;
   m << "registered " << points.size() << " points: " << Mm(100.0 * s->inlier_fraction) << " % inliers, RMS "
     << Mm(s->rms_residual_mm) << " mm";

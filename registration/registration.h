@@ -11,6 +11,7 @@
 #include "common/progress.h"
 #include "common/rigid_transform.h"
 #include "registration/coarse_alignment.h"
+#include "registration/defect_hypotheses.h"
 #include "registration/face_offsets.h"
 #include "registration/icp.h"
 #include "registration/inlier_refinement.h"
@@ -87,6 +88,9 @@ struct RegistrationOptions {
   InlierRefinementOptions refinement;
   // Faces whose points sit together off the surface leave the fit (face_offsets.h).
   FaceExclusionOptions exclusion;
+  // When that fit leaves faces off, the largest faces are each tried as the defect instead and
+  // the best explanation wins; one as good with another pose flags kAmbiguousDefect.
+  DefectHypothesisOptions defects;
   // CAD faces (1-based ids) the pose is fitted on, as for a datum alignment; empty: every face.
   // Points on other faces are measured, not aligned on.
   std::vector<int> alignment_face_ids;
@@ -121,6 +125,9 @@ enum class RegistrationFlag {
   kUncertainPose,    // 1-sigma rotation or translation uncertainty above the reliability limits
   kNotConverged,     // the final refinement hit its pass cap
   kAmbiguousPose,    // coarse alignment: a clearly different pose scores as well
+  // The faces left out of the fit carry more points than the rest, or another pose leaving
+  // other faces out explains the scan as well: the scan cannot tell which faces are off.
+  kAmbiguousDefect,
 };
 const char* ToString(RegistrationFlag flag);  // "too_few_inliers", "residual_too_high", ...
 bool FromString(const std::string& text, RegistrationFlag* flag);
@@ -173,6 +180,10 @@ struct RegistrationSummary {
   // defects ("excluded from alignment"), with their offsets against the final pose.
   std::vector<int> alignment_face_ids;
   std::vector<FaceOffset> excluded_faces;
+  // With kAmbiguousDefect from a second explanation: its pose and the faces it leaves out.
+  bool has_alternative = false;
+  RigidTransform alternative_cad_from_scan;
+  std::vector<FaceOffset> alternative_excluded_faces;
 
   // Uncertainty of the pose, parametrised as a small perturbation applied in the CAD frame
   // about covariance_centre_in_cad: p -> c + (I + [omega]x)(p - c) + tau, x = (omega rad, tau mm).

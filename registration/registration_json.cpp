@@ -13,17 +13,27 @@ namespace {
 // JSON has no infinity: unobservable uncertainties are written as null.
 nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+nlohmann::json MatrixJson(const RigidTransform& t) {
+  const Eigen::Matrix4d m = t.Matrix();
+  nlohmann::json matrix = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) matrix.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  return matrix;
+}
+
+nlohmann::json FacesJson(const std::vector<FaceOffset>& faces) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const FaceOffset& f : faces) {
+    out.push_back({{"face_id", f.face_id}, {"offset_mm", f.offset_mm}, {"points", f.points}, {"share", f.share}});
+  }
+  return out;
+}
+
 }  // namespace
 
 void ToJson(const RegistrationSummary& s, nlohmann::json* out) {
   nlohmann::json& j = *out;
   j = nlohmann::json::object();
-  const Eigen::Matrix4d m = s.cad_from_scan.Matrix();
-  nlohmann::json matrix = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    matrix.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-  }
-  j["cad_from_scan"] = matrix;
+  j["cad_from_scan"] = MatrixJson(s.cad_from_scan);
   j["reliable"] = s.reliable();
   nlohmann::json flags = nlohmann::json::array();
   for (RegistrationFlag f : s.flags) flags.push_back(ToString(f));
@@ -61,11 +71,11 @@ void ToJson(const RegistrationSummary& s, nlohmann::json* out) {
   for (int k = 0; k < 6; ++k) ev.push_back(s.relative_eigenvalues(k));
   j["relative_eigenvalues"] = ev;
   j["alignment_faces"] = s.alignment_face_ids;
-  nlohmann::json excluded = nlohmann::json::array();
-  for (const FaceOffset& f : s.excluded_faces) {
-    excluded.push_back({{"face_id", f.face_id}, {"offset_mm", f.offset_mm}, {"points", f.points}, {"share", f.share}});
-  }
-  j["excluded_from_alignment"] = excluded;
+  j["excluded_from_alignment"] = FacesJson(s.excluded_faces);
+  j["alternative"] = s.has_alternative ? nlohmann::json{{"cad_from_scan", MatrixJson(s.alternative_cad_from_scan)},
+                                                        {"excluded_from_alignment",
+                                                         FacesJson(s.alternative_excluded_faces)}}
+                                       : nlohmann::json(nullptr);
   j["scan_extent_mm"] = s.scan_extent_mm;
   j["cad_extent_mm"] = s.cad_extent_mm;
 }

@@ -24,7 +24,8 @@ const char* const kModeNames[] = {"auto", "always", "never"};
 const char* const kTerminationNames[] = {"not_run", "converged", "iteration_limit", "bad_input", "failed", "cancelled",
                                         "no_pose_found"};
 const char* const kFlagNames[] = {"too_few_inliers", "residual_too_high", "unobservable_dof",
-                                  "uncertain_pose", "not_converged", "ambiguous_pose"};
+                                  "uncertain_pose", "not_converged", "ambiguous_pose",
+                                  "ambiguous_defect"};
 
 std::string Num(double v, int precision = 4) {
   if (std::isinf(v)) return "inf";
@@ -89,6 +90,7 @@ bool RegistrationOptions::Check(std::string* error) const {
   if (!nested("high_breakdown", high_breakdown.Check(&e), e)) return false;
   if (!nested("refinement", refinement.Check(&e), e)) return false;
   if (!nested("exclusion", exclusion.Check(&e), e)) return false;
+  if (!nested("defects", defects.Check(&e), e)) return false;
   for (int id : alignment_face_ids) {
     if (id < 1) return fail("alignment_face_ids", id, "1-based face ids");
   }
@@ -151,6 +153,15 @@ std::string RegistrationSummary::FullReport() const {
   if (excluded_faces.empty()) out << " none";
   for (const FaceOffset& f : excluded_faces) {
     out << " face " << f.face_id << " (" << Num(f.offset_mm) << " mm, " << Num(100.0 * f.share, 3) << " %)";
+  }
+  if (has_alternative) {
+    const PoseError e =
+        ComparePoses(alternative_cad_from_scan, cad_from_scan, cad_from_scan.Inverse() * covariance_centre_in_cad);
+    out << "\nas well explained:      " << Num(e.rotation_deg) << " deg / " << Num(e.translation_mm)
+        << " mm away, excluding";
+    for (const FaceOffset& f : alternative_excluded_faces) {
+      out << " face " << f.face_id << " (" << Num(f.offset_mm) << " mm)";
+    }
   }
   out << "\n"
       << "outlier-free subsample: " << Num(outlier_free_sample_probability, 3) << " per trial, "

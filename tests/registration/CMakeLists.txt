@@ -33,3 +33,7 @@ cadinspect_add_test(registration scene_registration_test SOURCES scene_registrat
   DEPS cadinspect::registration cadinspect::acquisition registration_analytic_part)
 cadinspect_add_test(registration face_offsets_test SOURCES face_offsets_test.cpp
   DEPS cadinspect::registration registration_analytic_part)
+cadinspect_add_test(registration defect_alignment_test SOURCES defect_alignment_test.cpp cad_part.cpp
+  DEPS cadinspect::registration cadinspect::acquisition registration_analytic_part)
+cadinspect_add_test(registration defect_hypotheses_test SOURCES defect_hypotheses_test.cpp
+  DEPS cadinspect::registration registration_analytic_part)

@@ -16,19 +16,6 @@ Eigen::Vector3d AnyPerpendicular(const Eigen::Vector3d& a) {
   return a.cross(t).normalized();
 }
 
-Patch Rect(const Eigen::Vector3d& corner, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double sa,
-           double sb, bool scanned = true) {
-  Patch p;
-  p.kind = Patch::Kind::kRectangle;
-  p.origin = corner;
-  p.a = a;
-  p.b = b;
-  p.size_a = sa;
-  p.size_b = sb;
-  p.scanned = scanned;
-  return p;
-}
-
 Patch Round(Patch::Kind kind, const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, double radius,
             double height = 0.0) {
   Patch p;
@@ -50,6 +37,19 @@ std::vector<Patch> BlockPatches() {
 }
 
 }  // namespace
+
+Patch Rect(const Eigen::Vector3d& corner, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double sa, double sb,
+           bool scanned) {
+  Patch p;
+  p.kind = Patch::Kind::kRectangle;
+  p.origin = corner;
+  p.a = a;
+  p.b = b;
+  p.size_a = sa;
+  p.size_b = sb;
+  p.scanned = scanned;
+  return p;
+}
 
 double Patch::Area() const {
   switch (kind) {

@@ -39,6 +39,10 @@ struct Patch {
   Eigen::Vector3d Sample(Rng* rng) const;  // uniform on the patch (before exclusion)
 };
 
+// The rectangle corner + u a + v b, u in [0, sa], v in [0, sb]; outward normal a x b.
+Patch Rect(const Eigen::Vector3d& corner, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double sa, double sb,
+           bool scanned = true);
+
 class AnalyticSurface : public SurfaceModel {
  public:
   explicit AnalyticSurface(std::vector<Patch> patches) : patches_(std::move(patches)) {}
