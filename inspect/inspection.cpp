@@ -150,7 +150,10 @@ InspectionSummary RunInspection(const InspectionOptions& options, const CadModel
     if (!options.trust_initial_pose_as_reliable) reg.flags.push_back(RegistrationFlag::kUncertainPose);
     CI_LOG(kInfo) << reg.BriefReport();
   } else {
-    reg = RunRegistration(options.registration, model, projector.index(), &projector, scan, &prog, initial_cad_from_scan);
+    // The spec's alignment faces restrict the fit (a datum alignment); otherwise every face.
+    RegistrationOptions registration = options.registration;
+    if (!spec.alignment_face_ids.empty()) registration.alignment_face_ids = spec.alignment_face_ids;
+    reg = RunRegistration(registration, model, projector.index(), &projector, scan, &prog, initial_cad_from_scan);
   }
   result->times.registration_seconds = SecondsSince(registration_start);
   if (prog.IsCancelled() || reg.termination == RegistrationSummary::Termination::kCancelled) {

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <set>
@@ -22,11 +23,13 @@ const yf::Range kPositive{0.0, yf::kInf, true, true};
 const yf::Range kUnitInterval{0.0, 1.0, false, false};
 const yf::Range kFraction{0.0, 1.0, false, true};
 
-const std::vector<std::string> kTopKeys = {"units", "name", "outlier_distance", "default", "faces", "gating"};
+const std::vector<std::string> kTopKeys = {"units", "name", "outlier_distance", "default", "faces", "gating",
+                                           "alignment"};
 const std::vector<std::string> kBandKeys = {"lower", "upper", "inspect", "required", "min_coverage", "min_points",
                                             "max_out_of_band_fraction", "flatness", "cylindricity",
                                             "circularity", "sphericity", "profile", "size"};
 const std::vector<std::string> kSizeKeys = {"nominal", "lower", "upper"};
+const std::vector<std::string> kAlignmentKeys = {"faces"};
 const std::vector<std::string> kGatingKeys = {"require_reliable_registration", "fail_overrides_inconclusive",
                                               "form_errors"};
 
@@ -142,6 +145,15 @@ bool ToleranceSpec::Check(std::string* error) const {
     return false;
   }
   if (!CheckFace(defaults, "default", error)) return false;
+  for (size_t i = 0; i < alignment_face_ids.size(); ++i) {
+    if (alignment_face_ids[i] < 1) {
+      if (error) {
+        *error = "alignment.faces[" + std::to_string(i) + "] = " + std::to_string(alignment_face_ids[i]) +
+                 ", must be a face id >= 1";
+      }
+      return false;
+    }
+  }
   for (size_t i = 0; i < faces.size(); ++i) {
     if (!CheckFace(faces[i], Describe(faces[i], i), error)) return false;
   }
@@ -152,6 +164,13 @@ Status ToleranceSpec::Resolve(const CadModel& model, std::vector<FaceTolerance>*
   per_face->assign(model.faces.size(), defaults);
   std::vector<int> set_by(model.faces.size(), -1);
   const std::string src = source.empty() ? "tolerances" : source;
+  for (size_t i = 0; i < alignment_face_ids.size(); ++i) {
+    if (static_cast<size_t>(alignment_face_ids[i]) > model.faces.size()) {
+      return Status::InvalidArgument(src + ": alignment.faces[" + std::to_string(i) + "]: no face with id " +
+                                     std::to_string(alignment_face_ids[i]) + " (the model has faces 1.." +
+                                     std::to_string(model.faces.size()) + ")");
+    }
+  }
   for (size_t i = 0; i < faces.size(); ++i) {
     const FaceTolerance& entry = faces[i];
     std::vector<size_t> targets;
@@ -263,6 +282,24 @@ Status ParseToleranceSpec(const std::string& text, const std::string& source_nam
         out.faces.push_back(t);
       }
     }
+    if (const YAML::Node a = root["alignment"]) {
+      if (!a.IsMap()) return AsArgument(yf::Error(src, a, "alignment must be a map"));
+      if (!(st = yf::CheckKeys(src, a, "alignment.", kAlignmentKeys)).ok()) return AsArgument(st);
+      const YAML::Node ids = a["faces"];
+      if (!ids || !ids.IsSequence() || ids.size() == 0) {
+        return AsArgument(yf::Error(src, ids ? ids : a, "alignment.faces must be a non-empty list of face ids"));
+      }
+      for (size_t i = 0; i < ids.size(); ++i) {
+        int id = 0;
+        const std::string key = "alignment.faces[" + std::to_string(i) + "]";
+        if (!(st = yf::ReadIntIn(src, key, ids[i], {1.0, 1e9, false, false}, &id)).ok()) return AsArgument(st);
+        if (std::find(out.alignment_face_ids.begin(), out.alignment_face_ids.end(), id) !=
+            out.alignment_face_ids.end()) {
+          return AsArgument(yf::Error(src, ids[i], key + ": face " + std::to_string(id) + " listed twice"));
+        }
+        out.alignment_face_ids.push_back(id);
+      }
+    }
     if (const YAML::Node g = root["gating"]) {
       if (!g.IsMap()) return AsArgument(yf::Error(src, g, "gating must be a map"));
       if (!(st = yf::CheckKeys(src, g, "gating.", kGatingKeys)).ok()) return AsArgument(st);
@@ -326,6 +363,11 @@ std::string ToleranceSpecToYaml(const ToleranceSpec& spec) {
     if (t.id > 0) y << "  - id: " << t.id << "\n";
     else y << "  - name: \"" << t.name << "\"\n";
     band(t, "    ");
+  }
+  if (!spec.alignment_face_ids.empty()) {
+    y << "alignment:\n  faces: [";
+    for (size_t i = 0; i < spec.alignment_face_ids.size(); ++i) y << (i ? ", " : "") << spec.alignment_face_ids[i];
+    y << "]\n";
   }
   y << "gating:\n";
   y << "  require_reliable_registration: " << (spec.gating.require_reliable_registration ? "true" : "false") << "\n";

@@ -22,6 +22,8 @@
 //       size: {nominal: 10.0, lower: -0.02, upper: 0.02}   # radius; nominal default: CAD's
 //     - id: 7
 //       inspect: false
+//   alignment:                # optional: fit the pose on these faces only (a datum
+//     faces: [1, 4, 5]        #   alignment); the others are measured against it
 //   gating:
 //     require_reliable_registration: true
 //     fail_overrides_inconclusive: true
@@ -96,6 +98,9 @@ struct ToleranceSpec {
   FaceTolerance defaults;            // id/name unused
   std::vector<FaceTolerance> faces;  // explicit entries, in file order
   GatingPolicy gating;
+  // `alignment: {faces: [ids]}`: the pose is fitted on these CAD faces only (1-based ids, as a
+  // datum alignment is); the other faces are measured, not aligned on. Empty: every face.
+  std::vector<int> alignment_face_ids;
 
   // Structural validity of values (bands ordered, fractions in range); message names the key.
   bool Check(std::string* error) const;

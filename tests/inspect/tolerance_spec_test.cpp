@@ -120,6 +120,11 @@ TEST(ToleranceSpec, ErrorsNameTheKeyAndAreUsageErrors) {
       {"default: {lower: -0.1\n", "line"},
       {"gating: {form_errors: lenient}\n", "gating.form_errors must be removable or strict"},
       {"faces:\n  - id: 2\n    size: {lower: 0.1}\n", "faces[0].size.lower and faces[0].size.upper are required"},
+      {"alignment: [1, 2]\n", "alignment must be a map"},
+      {"alignment: {faces: []}\n", "alignment.faces must be a non-empty list of face ids"},
+      {"alignment: {faces: [1, 0]}\n", "alignment.faces[1]"},
+      {"alignment: {faces: [3, 3]}\n", "alignment.faces[1]: face 3 listed twice"},
+      {"alignment: {face: [3]}\n", "unknown key 'alignment.face'"},
   };
   for (const BadCase& c : cases) {
     ToleranceSpec spec;
@@ -148,6 +153,7 @@ TEST(ToleranceSpec, ResolveRejectsUnknownDuplicateAndMisappliedFaces) {
       {"faces:\n  - id: 2\n  - name: \"boss top\"\n", "face 2 already set by faces[0]"},
       {"faces:\n  - id: 5\n    flatness: 0.01\n", "flatness does not apply to face 5, a cylinder face"},
       {"faces:\n  - id: 1\n    size: {lower: -0.1, upper: 0.1}\n", "size does not apply to face 1, a plane face"},
+      {"alignment: {faces: [2, 7]}\n", "alignment.faces[1]: no face with id 7 (the model has faces 1..6)"},
   };
   for (const Case& c : cases) {
     ToleranceSpec spec;
@@ -170,8 +176,21 @@ TEST(ToleranceSpec, YamlRoundTrip) {
   ASSERT_TRUE(st.ok()) << st.ToString() << "\n" << ToleranceSpecToYaml(spec);
   EXPECT_EQ(ToleranceSpecToYaml(back), ToleranceSpecToYaml(spec));
   ASSERT_EQ(back.faces.size(), 3u);
+  EXPECT_TRUE(back.alignment_face_ids.empty());
   EXPECT_FALSE(back.faces[2].required);
   EXPECT_EQ(back.faces[2].size->upper_mm, 0.01);
+}
+
+// The datum alignment: the faces the pose is fitted on, in file order, kept by the YAML writer.
+TEST(ToleranceSpec, AlignmentFaces) {
+  ToleranceSpec spec;
+  ASSERT_TRUE(ParseToleranceSpec("alignment: {faces: [4, 1, 2]}\n", "a.yaml", &spec).ok());
+  EXPECT_EQ(spec.alignment_face_ids, (std::vector<int>{4, 1, 2}));
+  std::vector<FaceTolerance> per_face;
+  EXPECT_TRUE(spec.Resolve(ModelWithFaces(6), &per_face).ok());
+  ToleranceSpec back;
+  ASSERT_TRUE(ParseToleranceSpec(ToleranceSpecToYaml(spec), "a.yaml", &back).ok()) << ToleranceSpecToYaml(spec);
+  EXPECT_EQ(back.alignment_face_ids, spec.alignment_face_ids);
 }
 
 TEST(ToleranceSpec, LoadReportsMissingFile) {

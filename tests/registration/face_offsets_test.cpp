@@ -2,6 +2,7 @@
 // high by a large share of the points leaves the fit, and the pose is the rest's.
 #include "registration/face_offsets.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "registration/registration.h"
@@ -95,6 +96,34 @@ TEST(FaceOffsets, RegistrationIsNotPulledByAnOffsetFace) {
     EXPECT_NEAR(s.excluded_faces[0].offset_mm, offset, 0.005);
     EXPECT_NEAR(s.robust_scale_mm, 0.025, 0.1 * 0.025);
   }
+}
+
+// alignment_face_ids: the pose fitted on the sides, boss and bump only (a datum alignment);
+// the top, 0.3 mm too deep on 34 % of the points, is measured, not aligned on, and not judged
+// for exclusion.
+TEST(FaceOffsets, AlignmentFacesAloneHoldThePose) {
+  testing::AnalyticSurface part = testing::MakeBracket();
+  Rng& rng = testing::TestRng();
+  const RigidTransform truth = testing::RandomPose(50.0, &rng);
+  const Scan scan = OffsetScan(&part, kTop, -0.3, 0.1, truth, &rng);
+  RegistrationOptions options;
+  options.coarse_alignment = CoarseAlignmentMode::kNever;
+  options.alignment_face_ids = {3, 4, 5, 6, 7, 8, 9};
+  const RigidTransform start = testing::RandomPerturbation(5.0, 3.0, &rng) * truth.Inverse();
+  const RegistrationSummary s = RunRegistration(options, part, nullptr, scan, nullptr, start);
+  ASSERT_TRUE(s.ok()) << s.message;
+  const PoseError e = ComparePoses(s.cad_from_scan, truth.Inverse(), truth * Eigen::Vector3d::Zero());
+  EXPECT_TRUE(s.reliable()) << s.FullReport();
+  EXPECT_LE(e.rotation_deg, 3.0 * s.rotation_sigma_deg) << s.FullReport();
+  EXPECT_LE(e.translation_mm, 3.0 * s.translation_sigma_mm) << s.FullReport();
+  EXPECT_TRUE(s.excluded_faces.empty()) << s.FullReport();
+  EXPECT_EQ(s.alignment_face_ids, options.alignment_face_ids);
+  // The top's points are not the pose's inliers.
+  const std::vector<FaceOffset> offsets = MeasureFaceOffsets(part, scan.points, s.cad_from_scan, 1.0);
+  const auto top = std::find_if(offsets.begin(), offsets.end(), [](const FaceOffset& f) { return f.face_id == kTop; });
+  ASSERT_NE(top, offsets.end());
+  EXPECT_NEAR(top->offset_mm, -0.3, 0.005);
+  EXPECT_LT(s.inlier_fraction, 1.0 - top->share * 0.9);
 }
 
 }  // namespace
