@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "cad/closest_point.h"
-#include "common/rng.h"
+#include "registration/surface_model.h"
 #include "scene/voxel_grid.h"
 
 namespace cadinspect {
@@ -29,30 +29,14 @@ std::vector<Eigen::Vector3d> Fan(const Eigen::Vector3d& n) {
 OrientedPoints SampleOutsideSurface(const MeshIndex& index, double step_mm, uint64_t seed) {
   OrientedPoints out;
   const Mesh& mesh = index.mesh();
-  std::vector<double> cumulative(mesh.num_triangles());
   double area = 0.0;
-  for (size_t t = 0; t < mesh.num_triangles(); ++t) {
-    area += mesh.TriangleArea(t);
-    cumulative[t] = area;
-  }
+  for (size_t t = 0; t < mesh.num_triangles(); ++t) area += mesh.TriangleArea(t);
   if (!(area > 0.0) || !(step_mm > 0.0)) return out;
   const size_t count = std::min(kMaxSamples, static_cast<size_t>(std::ceil(kSamplesPerVoxel * area / (step_mm * step_mm))));
-  std::vector<Eigen::Vector3d> pts(count), nrm(count);
-  Rng rng(seed);
-  for (size_t k = 0; k < count; ++k) {
-    const double a = rng.Uniform() * area;
-    const size_t t = std::min(mesh.num_triangles() - 1, static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), a) -
-                                                                            cumulative.begin()));
-    double u = rng.Uniform(), v = rng.Uniform();
-    if (u + v > 1.0) {
-      u = 1.0 - u;
-      v = 1.0 - v;
-    }
-    const Eigen::Vector3i& tri = mesh.triangles[t];
-    const Eigen::Vector3d& p0 = mesh.vertices[static_cast<size_t>(tri(0))];
-    pts[k] = p0 + u * (mesh.vertices[static_cast<size_t>(tri(1))] - p0) + v * (mesh.vertices[static_cast<size_t>(tri(2))] - p0);
-    nrm[k] = mesh.TriangleNormal(t);
-  }
+  std::vector<size_t> triangles;
+  const std::vector<Eigen::Vector3d> pts = SampleMeshSurface(mesh, count, seed, &triangles);
+  std::vector<Eigen::Vector3d> nrm(pts.size());
+  for (size_t k = 0; k < pts.size(); ++k) nrm[k] = mesh.TriangleNormal(triangles[k]);
   // Which sides see out: a fan of rays from just off the surface, one escaping is enough.
   const double lift = 1e-4 * mesh.BoundingBox().diagonal().norm();
   std::vector<uint8_t> side(count, 0);  // bit 0: +n side, bit 1: -n side

@@ -10,7 +10,8 @@
 
 namespace cadinspect {
 
-std::vector<Eigen::Vector3d> SampleMeshSurface(const Mesh& mesh, size_t count, uint64_t seed) {
+std::vector<Eigen::Vector3d> SampleMeshSurface(const Mesh& mesh, size_t count, uint64_t seed,
+                                               std::vector<size_t>* triangles) {
   std::vector<double> cumulative(mesh.num_triangles());
   double total = 0.0;
   for (size_t t = 0; t < mesh.num_triangles(); ++t) {
@@ -21,6 +22,7 @@ std::vector<Eigen::Vector3d> SampleMeshSurface(const Mesh& mesh, size_t count, u
   if (!(total > 0.0)) return out;
   Rng rng(seed);
   out.reserve(count);
+  if (triangles) triangles->clear();
   for (size_t k = 0; k < count; ++k) {
     const double a = rng.Uniform() * total;
     const size_t t = std::min(mesh.num_triangles() - 1,
@@ -35,6 +37,7 @@ std::vector<Eigen::Vector3d> SampleMeshSurface(const Mesh& mesh, size_t count, u
     const Eigen::Vector3d& p0 = mesh.vertices[static_cast<size_t>(tri(0))];
     out.push_back(p0 + u * (mesh.vertices[static_cast<size_t>(tri(1))] - p0) +
                   v * (mesh.vertices[static_cast<size_t>(tri(2))] - p0));
+    if (triangles) triangles->push_back(t);
   }
   return out;
 }

@@ -51,9 +51,10 @@ class SurfaceModel {
 };
 
 // Area-weighted random points on a mesh's triangles (count of them; empty for a mesh without
-// area), from seed.
+// area), from seed; *triangles (optional) receives the triangle of each point.
 struct Mesh;
-std::vector<Eigen::Vector3d> SampleMeshSurface(const Mesh& mesh, size_t count, uint64_t seed);
+std::vector<Eigen::Vector3d> SampleMeshSurface(const Mesh& mesh, size_t count, uint64_t seed,
+                                               std::vector<size_t>* triangles = nullptr);
 
 // The tessellation behind index; normals are the triangles' normals. index must outlive it.
 std::unique_ptr<SurfaceModel> MakeMeshSurface(const MeshIndex& index);
