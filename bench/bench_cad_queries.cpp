@@ -36,6 +36,7 @@
 #include "cad/cad_reader.h"
 #include "cad/projection.h"
 #include "common/rng.h"
+#include "common/spatial_order.h"
 #include "tests/cad/nurbs_test_surfaces.h"  // NurbsSurface -> Geom_BSplineSurface, random B-splines
 
 namespace cadinspect {

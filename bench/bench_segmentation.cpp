@@ -12,8 +12,8 @@
 
 #include "cad/analytic_faces.h"
 #include "cad/projection.h"
+#include "common/knn_index.h"
 #include "common/rng.h"
-#include "segmentation/knn_index.h"
 #include "segmentation/labelling.h"
 
 #ifdef CADINSPECT_HAVE_FLANN

@@ -22,6 +22,5 @@ cadinspect_add_library(NAME cad
     projection.cpp
     trim_region.cpp
     primitive_fit.cpp
-    spatial_order.cpp
   PUBLIC_DEPS cadinspect::common
   PRIVATE_DEPS cadinspect_occt embree TBB::tbb)

@@ -12,6 +12,7 @@
 
 #include "common/file_parse.h"
 #include "common/logging.h"
+#include "common/spatial_order.h"
 
 namespace cadinspect {
 

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "cad/mesh.h"
-#include "cad/spatial_order.h"
 #include "common/status.h"
 
 namespace cadinspect {

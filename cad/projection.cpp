@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/logging.h"
+#include "common/spatial_order.h"
 
 namespace cadinspect {
 namespace {

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "cad/projection.h"
+#include "common/knn_index.h"
 #include "common/logging.h"
-#include "segmentation/knn_index.h"
 
 namespace cadinspect {
 namespace {

@@ -5,8 +5,8 @@
 
 #include "cad/cad_model.h"
 #include "cad/projection.h"
-#include "cad/spatial_order.h"
 #include "common/file_parse.h"
+#include "common/spatial_order.h"
 #include "registration/surface_model.h"
 
 namespace cadinspect {

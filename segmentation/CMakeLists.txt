@@ -2,7 +2,6 @@ cadinspect_add_library(NAME segmentation
   SOURCES
     face_candidates.cpp
     face_coverage.cpp
-    knn_index.cpp
     label_counts.cpp
     labelling.cpp
     labelling_types.cpp
@@ -10,4 +9,4 @@ cadinspect_add_library(NAME segmentation
     plane_costs.cpp
     quadric_fit.cpp
   PUBLIC_DEPS cadinspect::common cadinspect::cad cadinspect::acquisition
-  PRIVATE_DEPS nanoflann::nanoflann TBB::tbb)
+  PRIVATE_DEPS TBB::tbb)

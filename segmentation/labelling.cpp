@@ -12,9 +12,10 @@
 
 #include "cad/closest_point.h"
 #include "common/file_parse.h"
+#include "common/knn_index.h"
 #include "common/logging.h"
+#include "common/spatial_order.h"
 #include "segmentation/face_candidates.h"
-#include "segmentation/knn_index.h"
 #include "segmentation/label_counts.h"
 
 namespace cadinspect {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cad/analytic_faces.h"
+#include "common/spatial_order.h"
 #include "tests/testing/testing.h"
 
 namespace cadinspect {

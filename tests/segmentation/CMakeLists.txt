@@ -1,5 +1,4 @@
 # Tests of segmentation/ (one file per source file).
-cadinspect_add_test(segmentation knn_index_test SOURCES knn_index_test.cpp DEPS cadinspect::segmentation)
 cadinspect_add_test(segmentation local_surface_test SOURCES local_surface_test.cpp DEPS cadinspect::segmentation)
 cadinspect_add_test(segmentation plane_costs_test SOURCES plane_costs_test.cpp DEPS cadinspect::segmentation)
 cadinspect_add_test(segmentation face_coverage_test SOURCES face_coverage_test.cpp DEPS cadinspect::segmentation)

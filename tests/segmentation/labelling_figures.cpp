@@ -10,7 +10,7 @@
 #include <limits>
 #include <map>
 
-#include "segmentation/knn_index.h"
+#include "common/knn_index.h"
 
 namespace cadinspect::testing {
 namespace {

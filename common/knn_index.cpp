@@ -1,10 +1,10 @@
-#include "segmentation/knn_index.h"
+#include "common/knn_index.h"
 
 #include <algorithm>
 #include <cmath>
 #include <nanoflann.hpp>
 
-#include "cad/closest_point.h"
+#include "common/spatial_order.h"
 
 namespace cadinspect {
 namespace {

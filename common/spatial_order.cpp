@@ -1,4 +1,4 @@
-#include "cad/spatial_order.h"
+#include "common/spatial_order.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -1,4 +1,4 @@
-#include "segmentation/knn_index.h"
+#include "common/knn_index.h"
 
 #include <algorithm>
 #include <cmath>

@@ -16,7 +16,7 @@ class KnnIndex {
   // Coordinates are stored as float: neighbour selection, not geometry, depends on them
   // (float resolves 0.1 um at 1 m from the origin).
   explicit KnnIndex(const std::vector<Eigen::Vector3d>& points);
-  // The same index, given SpatialOrder(points) (cad/spatial_order.h) already computed.
+  // The same index, given SpatialOrder(points) (common/spatial_order.h) already computed.
   KnnIndex(const std::vector<Eigen::Vector3d>& points, const std::vector<uint32_t>& spatial_order);
   ~KnnIndex();
   KnnIndex(const KnnIndex&) = delete;
