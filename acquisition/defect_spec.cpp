@@ -9,7 +9,7 @@
 
 #include "acquisition/yaml_fields.h"
 #include "cad/closest_point.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
 
 namespace cadinspect {
 namespace {

@@ -5,8 +5,11 @@
 
 #include "acquisition/scan_io_internal.h"
 #include "common/atomic_file.h"
+#include "common/file_read.h"
 #include "common/logging.h"
+#include "common/number_format.h"
 #include "common/ply_format.h"
+#include "common/text_parse.h"
 
 namespace cadinspect {
 namespace scan_io_internal {
@@ -46,14 +49,11 @@ ScanBuilder::Target ScanBuilder::Add(const std::string& name) {
   }
   if (have_[role]) return {};
   have_[role] = true;
-  // The arrays are left uninitialised here (Eigen vectors have a no-op constructor), so the
-  // decoder's writes are the first touch and land on huge pages; Finish() zeroes any
-  // component of a triple the file did not have.
+  // The arrays are left uninitialised here (Eigen vectors have a no-op constructor): the
+  // decoder writes every value once; Finish() zeroes any component of a triple the file did
+  // not have.
   auto allocate = [&](std::vector<Eigen::Vector3d>* v) {
-    if (v->empty()) {
-      v->resize(n_);
-      AdviseHugePages(v->data(), n_ * sizeof(Eigen::Vector3d));
-    }
+    if (v->empty()) v->resize(n_);
     return v->data()->data();
   };
   if (role < 3) return {allocate(&scan_->points) + role, 3, scale_};

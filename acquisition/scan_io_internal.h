@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "acquisition/scan_io.h"
-#include "common/file_parse.h"
+#include "common/binary_scalars.h"
 
 namespace cadinspect::scan_io_internal {
 

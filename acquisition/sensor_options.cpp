@@ -1,7 +1,7 @@
 #include "acquisition/sensor_options.h"
 
 #include "acquisition/yaml_fields.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
 
 #include <yaml-cpp/yaml.h>
 

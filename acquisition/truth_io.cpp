@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
+#include "common/text_parse.h"
+#include "common/number_format.h"
 
 namespace cadinspect {
 namespace {

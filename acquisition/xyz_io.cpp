@@ -7,6 +7,8 @@
 
 #include "acquisition/scan_io_internal.h"
 #include "common/atomic_file.h"
+#include "common/file_read.h"
+#include "common/text_parse.h"
 
 namespace cadinspect::scan_io_internal {
 namespace {

@@ -7,7 +7,7 @@
 #include <set>
 
 #include "acquisition/yaml_fields.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
 
 namespace cadinspect {
 namespace {

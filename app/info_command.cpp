@@ -28,7 +28,8 @@
 #include "cad/model_cache.h"
 #include "cad/mesh_faces.h"
 #include "cad/mesh_io.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
+#include "common/text_parse.h"
 
 namespace cadinspect {
 namespace {

@@ -18,7 +18,8 @@
 #include "cad/cad_reader.h"
 #include "cad/model_cache.h"
 #include "common/atomic_file.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
+#include "common/text_parse.h"
 
 namespace cadinspect {
 namespace {

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/command_line.h"
+#include "common/memory_tuning.h"
 #include "gui/viewer.h"
 
 namespace cadinspect {
@@ -60,6 +61,7 @@ int RunViewerCommand(const std::vector<std::string>& args) {
 }  // namespace cadinspect
 
 int main(int argc, char** argv) {
+  cadinspect::TuneProcessMemory();
   try {
     return cadinspect::RunViewerCommand(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const std::exception& e) {

@@ -475,5 +475,3 @@ BENCHMARK(BM_OcctShapeAnalysisHinted)->Arg(100000)->Unit(benchmark::kMillisecond
 
 }  // namespace
 }  // namespace cadinspect
-
-BENCHMARK_MAIN();

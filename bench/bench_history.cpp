@@ -114,5 +114,3 @@ BENCHMARK(BM_Spc1000Parts)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterat
 
 }  // namespace
 }  // namespace cadinspect
-
-BENCHMARK_MAIN();

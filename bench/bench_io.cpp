@@ -83,5 +83,3 @@ BENCHMARK(BM_ReadScan)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseReal
 
 }  // namespace
 }  // namespace cadinspect
-
-BENCHMARK_MAIN();

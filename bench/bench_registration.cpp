@@ -128,5 +128,3 @@ BENCHMARK(BM_Open3dTukey)->Unit(benchmark::kMillisecond)->Iterations(1)->UseReal
 
 }  // namespace
 }  // namespace cadinspect
-
-BENCHMARK_MAIN();

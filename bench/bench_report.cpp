@@ -68,5 +68,3 @@ BENCHMARK(BM_WritePdfReport)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace cadinspect
-
-BENCHMARK_MAIN();

@@ -102,5 +102,3 @@ BENCHMARK(BM_WritePointsCsv)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace cadinspect
-
-BENCHMARK_MAIN();

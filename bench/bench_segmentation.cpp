@@ -105,7 +105,7 @@ void BM_Segmentation(benchmark::State& state) {
   state.counters["faces"] = static_cast<double>(model.faces.size());
   state.counters["points"] = static_cast<double>(points.size());
   state.counters["labelled_pct"] = 100.0 * summary.labelled / std::max(1, summary.points);
-  state.counters["neighbourhood_s"] = summary.neighbourhood_seconds;
+  state.counters["index_s"] = summary.index_seconds;
   state.counters["labelling_s"] = summary.labelling_seconds;
   state.counters["coverage_s"] = summary.coverage_seconds;
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(points.size()));
@@ -187,5 +187,3 @@ BENCHMARK(BM_FlannKnn20)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace cadinspect
-
-BENCHMARK_MAIN();

@@ -65,5 +65,3 @@ BENCHMARK(BM_Simulate1MPoints)->Unit(benchmark::kMillisecond)->UseRealTime()->It
 
 }  // namespace
 }  // namespace cadinspect
-
-BENCHMARK_MAIN();

@@ -10,7 +10,7 @@
 #include "cad/mesh_io.h"
 #include "cad/model_cache.h"
 #include "cad/occt_reader.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
 #include "common/logging.h"
 
 namespace cadinspect {

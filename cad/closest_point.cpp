@@ -10,7 +10,6 @@
 #include <string>
 #include <utility>
 
-#include "common/file_parse.h"
 #include "common/logging.h"
 #include "common/spatial_order.h"
 
@@ -263,13 +262,10 @@ std::unique_ptr<MeshIndex> MeshIndex::Build(const Mesh& mesh, Status* status) {
   impl->centre = mesh.BoundingBox().center();
   for (const Eigen::Vector3d& v : mesh.vertices)
     impl->radius_mm = std::max(impl->radius_mm, (v - impl->centre).norm());
-  // Not zeroed (the constructors do nothing): the parallel fill below is the first touch of
-  // these 144 bytes per triangle, on huge pages (4 KiB page faults in a serial memset were
-  // a tenth of the build).
+  // Not zeroed (the constructors do nothing): the parallel fill below writes every field of
+  // these 144 bytes per triangle.
   impl->packed.resize(mesh.triangles.size());
   impl->bounds.resize(mesh.triangles.size());
-  AdviseHugePages(impl->packed.data(), impl->packed.size() * sizeof(PackedTriangle));
-  AdviseHugePages(impl->bounds.data(), impl->bounds.size() * sizeof(TriangleBound));
   // Rounding margin of the distance bounds: 1e-12 of the coordinates' magnitude (the part's
   // size plus its offset from the origin), some 4000 ulps, far above the few ulps the bounds'
   // arithmetic can be off by.

@@ -7,7 +7,9 @@
 
 #include "cad/mesh_io_internal.h"
 #include "common/atomic_file.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
+#include "common/text_parse.h"
+#include "common/binary_scalars.h"
 #include "common/logging.h"
 #include "common/ply_format.h"
 

@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "cad/mesh_io_internal.h"
-#include "common/file_parse.h"
+#include "common/text_parse.h"
 #include "common/ply_format.h"
 
 namespace cadinspect::mesh_io_internal {
@@ -42,8 +42,7 @@ Status ReadPlyMesh(const std::string& path, std::string_view file, double mm, Me
                                 ": element 'face' has no list property vertex_indices");
   }
   // Counts were checked against the file size by ParsePlyHeader, so these allocations are bounded.
-  mesh->vertices.resize(vertex.count);  // uninitialised (Eigen): first touch by the decoder
-  AdviseHugePages(mesh->vertices.data(), vertex.count * sizeof(Eigen::Vector3d));
+  mesh->vertices.resize(vertex.count);  // uninitialised (Eigen): the decoder writes them
   std::vector<PlyBodyReader::Column> vertex_columns = {
       {px, mesh->vertices.data()->data() + 0, 3, mm},
       {py, mesh->vertices.data()->data() + 1, 3, mm},

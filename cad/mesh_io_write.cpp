@@ -3,7 +3,8 @@
 
 #include "cad/mesh_io.h"
 #include "common/atomic_file.h"
-#include "common/file_parse.h"
+#include "common/binary_scalars.h"
+#include "common/number_format.h"
 #include "common/ply_format.h"
 
 namespace cadinspect {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/atomic_file.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
 #include "common/logging.h"
 
 namespace cadinspect {

@@ -1,9 +1,11 @@
 cadinspect_add_library(NAME common
   SOURCES
     atomic_file.cpp
-    file_parse.cpp
+    binary_scalars.cpp
+    file_read.cpp
     knn_index.cpp
     logging.cpp
+    memory_tuning.cpp
     number_format.cpp
     ply_format.cpp
     progress.cpp
@@ -11,6 +13,7 @@ cadinspect_add_library(NAME common
     rng.cpp
     spatial_order.cpp
     status.cpp
+    text_parse.cpp
     units.cpp
   PUBLIC_DEPS Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS nanoflann::nanoflann TBB::tbb)

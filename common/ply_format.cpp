@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/text_parse.h"
+
 namespace cadinspect {
 namespace {
 

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "common/file_parse.h"
+#include "common/binary_scalars.h"
 #include "common/status.h"
 
 namespace cadinspect {

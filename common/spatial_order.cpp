@@ -7,8 +7,6 @@
 #include <memory>
 #include <utility>
 
-#include "common/file_parse.h"
-
 namespace cadinspect {
 namespace {
 
@@ -34,12 +32,10 @@ std::vector<uint32_t> SpatialOrder(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d scale = Eigen::Vector3d::Zero();
   if (!box.isEmpty()) scale = (1023.0 / box.sizes().array().max(1e-300)).matrix();
   // key = code << 32 | index, sorted by code with a stable LSD radix sort (3 passes of 11
-  // bits), so equal codes keep their index order. The buffers are left uninitialised and
-  // advised onto huge pages: 4 KiB page faults would otherwise cost as much as the sort.
+  // bits), so equal codes keep their index order. The buffers are left uninitialised (no
+  // zeroing pass): the parallel fill below writes every key.
   const size_t n = points.size();
   std::unique_ptr<uint64_t[]> keys(new uint64_t[n]), sorted(new uint64_t[n]);
-  AdviseHugePages(keys.get(), n * sizeof(uint64_t));
-  AdviseHugePages(sorted.get(), n * sizeof(uint64_t));
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t k = r.begin(); k != r.end(); ++k) {
       uint32_t code = 1u << 30;
@@ -65,8 +61,6 @@ std::vector<uint32_t> SpatialOrder(const std::vector<Eigen::Vector3d>& points) {
     keys.swap(sorted);
   }
   std::vector<uint32_t> order;
-  order.reserve(n);
-  AdviseHugePages(order.data(), n * sizeof(uint32_t));
   order.resize(n);
   for (size_t k = 0; k < n; ++k) order[k] = static_cast<uint32_t>(keys[k]);
   return order;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/file_parse.h"
-
 namespace cadinspect {
 
 namespace {
@@ -66,7 +64,7 @@ DeviationStatistics ComputeDeviationStatistics(const std::vector<double>& deviat
   s.coverage = coverage;
   s.points = static_cast<int64_t>(deviation_mm.size());
   std::vector<double> kept;
-  ReservePrefaulted(&kept, deviation_mm.size());
+  kept.reserve(deviation_mm.size());
   double sum = 0.0, sum_sq = 0.0, excess_sum = 0.0;
   for (size_t i = 0; i < deviation_mm.size(); ++i) {
     const double d = deviation_mm[i];

@@ -1,7 +1,5 @@
 #include "inspect/part_statistics.h"
 
-#include "common/file_parse.h"
-
 namespace cadinspect {
 
 DeviationStatistics PartStatistics(const ToleranceSpec& spec, const std::vector<FaceResult>& faces,
@@ -17,9 +15,9 @@ DeviationStatistics PartStatistics(const ToleranceSpec& spec, const std::vector<
   for (const FaceResult& fr : faces) {
     inspected_points += fr.inspected ? points_by_face[static_cast<size_t>(fr.id - 1)].size() : 0;
   }
-  ReservePrefaulted(&all_dev, inspected_points);
-  ReservePrefaulted(&all_pts, inspected_points);
-  ReservePrefaulted(&all_idx, inspected_points);
+  all_dev.reserve(inspected_points);
+  all_pts.reserve(inspected_points);
+  all_idx.reserve(inspected_points);
   for (const FaceResult& fr : faces) {
     if (!fr.inspected) continue;
     same_band = same_band && fr.tolerance.lower_mm == spec.defaults.lower_mm &&

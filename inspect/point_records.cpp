@@ -5,18 +5,13 @@
 
 #include <cmath>
 
-#include "common/file_parse.h"
-
 namespace cadinspect {
 
 void BuildPointRecords(const std::vector<Eigen::Vector3d>& points_in_cad, const Labelling& labelling,
                        const RegistrationSummary& registration, std::vector<PointRecord>* records) {
   const size_t n = points_in_cad.size();
   const bool have_mask = registration.inlier_mask.size() == n;
-  // 120 bytes a point: the fresh pages are first touched from every core, the serial resize
-  // would otherwise take their faults one at a time.
   records->clear();
-  ReservePrefaulted(records, n);
   records->resize(n);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
     for (size_t i = range.begin(); i != range.end(); ++i) {

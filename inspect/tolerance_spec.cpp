@@ -10,7 +10,7 @@
 
 #include "acquisition/yaml_fields.h"
 #include "cad/cad_model.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
 
 namespace cadinspect {
 namespace {

@@ -5,7 +5,6 @@
 
 #include "cad/cad_model.h"
 #include "cad/projection.h"
-#include "common/file_parse.h"
 #include "common/spatial_order.h"
 #include "registration/surface_model.h"
 
@@ -22,7 +21,6 @@ class ExactSurface : public SurfaceModel {
   void Closest(const std::vector<Eigen::Vector3d>& points, double max_distance_mm,
                std::vector<SurfacePoint>* out) const override {
     constexpr size_t kRound = size_t{1} << 16;
-    ReservePrefaulted(out, points.size());  // 64 MB per million points
     out->assign(points.size(), SurfacePoint{});
     const std::vector<uint32_t> order = SpatialOrder(points);
     std::vector<Eigen::Vector3d> round_points;

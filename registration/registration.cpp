@@ -14,7 +14,6 @@
 #include <sstream>
 
 #include "acquisition/scan.h"
-#include "common/file_parse.h"
 #include "common/logging.h"
 #include "registration/coarse_alignment.h"
 #include "registration/lmeds_icp.h"
@@ -59,7 +58,6 @@ std::vector<const SurfacePoint*> HitsOfAll(const SurfaceModel& fine, const std::
                                            const std::vector<size_t>& refine_index, const Attempt& a,
                                            double radius_mm, std::vector<SurfacePoint>* rest) {
   std::vector<const SurfacePoint*> out;
-  ReservePrefaulted(&out, points.size());
   out.assign(points.size(), nullptr);
   const bool reuse = !a.refine_hits.empty() && a.refine_hits.size() == refine_index.size() &&
                      radius_mm <= a.refine_radius_mm;
@@ -274,9 +272,8 @@ RegistrationSummary RunRegistration(const RegistrationOptions& options, const Su
     std::vector<size_t> finite_index;
     std::vector<Eigen::Vector3d> points;
     Eigen::AlignedBox3d box;
-    // 32 MB per million points: their page faults from both cores, not one by one below.
-    ReservePrefaulted(&finite_index, scan.points.size());
-    ReservePrefaulted(&points, scan.points.size());
+    finite_index.reserve(scan.points.size());
+    points.reserve(scan.points.size());
     for (size_t i = 0; i < scan.points.size(); ++i) {
       if (!scan.points[i].allFinite()) continue;
       finite_index.push_back(i);

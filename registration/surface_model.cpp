@@ -5,7 +5,6 @@
 
 #include "cad/cad_model.h"
 #include "cad/closest_point.h"
-#include "common/file_parse.h"
 #include "common/rng.h"
 
 namespace cadinspect {
@@ -56,7 +55,6 @@ class MeshSurface : public SurfaceModel {
                std::vector<SurfacePoint>* out) const override {
     std::vector<ClosestPointHit> hits;
     index_.ClosestBatch(points, max_distance_mm, &hits);
-    ReservePrefaulted(out, points.size());
     out->assign(points.size(), SurfacePoint{});
     for (size_t i = 0; i < points.size(); ++i) {
       const ClosestPointHit& h = hits[i];

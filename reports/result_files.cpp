@@ -8,7 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
+#include "common/text_parse.h"
 #include "common/number_format.h"
 #include "reports/qif_results.h"
 #include "registration/registration_json.h"

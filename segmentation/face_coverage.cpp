@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include "common/file_parse.h"
-
 namespace cadinspect {
 namespace {
 
@@ -71,7 +69,7 @@ FaceCoverage ComputeFaceCoverage(const Mesh& mesh, int num_faces,
     uint32_t point;
   };
   std::vector<Entry> entries;
-  ReservePrefaulted(&entries, feet.size());  // 16 MB per million points
+  entries.reserve(feet.size());
   for (size_t i = 0; i < feet.size(); ++i) {
     if (face_ids[i] < 1 || face_ids[i] > num_faces || !feet[i].allFinite()) continue;
     int64_t x, y, z;

@@ -2,35 +2,24 @@
 
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "cad/closest_point.h"
-#include "common/file_parse.h"
 #include "common/knn_index.h"
 #include "common/logging.h"
 #include "common/spatial_order.h"
+#include "common/stopwatch.h"
 #include "segmentation/face_candidates.h"
 #include "segmentation/label_counts.h"
 
 namespace cadinspect {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-// Every this-many-th point of a thread is timed (clock reads cost ~1.5 % of the loop when
-// done for every point); the sampled points are spread over the whole cloud.
-constexpr size_t kTimingStride = 16;
 // The first candidate search reaches this many times (ambiguity margin + 4 sensor sigmas):
 // a face's own points (within 4 sigma of it, 99.99 %) are decided by it with room for their
 // rivals; points farther off (defects, outliers near the surface, edges where no face
@@ -55,10 +44,6 @@ struct Scratch {
   std::vector<uint32_t> indices;
   std::vector<float> sq_distances;
   std::vector<Eigen::Vector3d> neighbours;
-  // CPU time of the sampled points (every kTimingStride-th of this thread) in the
-  // neighbourhood fit and in the rest of the labelling: their ratio splits the loop's time.
-  double neighbourhood_cpu = 0.0, labelling_cpu = 0.0;
-  size_t labelled_points = 0;
   // The previous k-NN query of this thread (points come in Morton order, so it is near):
   // its k-th distance plus the step to the next query bounds that one's k-th distance.
   Eigen::Vector3d previous_query = Eigen::Vector3d::Zero();
@@ -82,8 +67,6 @@ class Labeller {
     const Eigen::Vector3d& p = in_.points[i];
     *out = PointLabel();
     if (!p.allFinite()) return;  // kOutlier, no data
-    const bool timed = s->labelled_points++ % kTimingStride == 0;
-    const Clock::time_point t0 = timed ? Clock::now() : Clock::time_point();
     // The faces within first_radius_mm_ first (the rule's outcome on them is final unless the
     // fit is reliable and no face among them qualifies with room for a rival, see below),
     // then, if needed, all within the outlier distance.
@@ -94,14 +77,8 @@ class Labeller {
       Candidates(p, o_.outlier_distance_mm, s);
       complete = true;
     }
-    if (c.empty()) {
-      if (timed) s->labelling_cpu += Seconds(t0);
-      return;  // kOutlier: no face within the outlier distance
-    }
-    const Clock::time_point t1 = timed ? Clock::now() : Clock::time_point();
+    if (c.empty()) return;  // kOutlier: no face within the outlier distance
     const LocalSurfaceEstimate fit = Fit(i, s);
-    const Clock::time_point t2 = timed ? Clock::now() : Clock::time_point();
-    if (timed) s->neighbourhood_cpu += std::chrono::duration<double>(t2 - t1).count();
 
     out->fit_status = fit.status;
     out->fit_rms_mm = fit.fit_rms_mm;
@@ -145,7 +122,6 @@ class Labeller {
       out->reason = LabelReason::kLabelled;
       out->face_id = record.face_id;
     }
-    if (timed) s->labelling_cpu += std::chrono::duration<double>(t1 - t0).count() + Seconds(t2);
   }
 
  private:
@@ -301,7 +277,7 @@ class Labeller {
 // (no face within outlier_distance_mm counts as infinite).
 double MedianDistance(const MeshIndex& index, const Inputs& in, double radius_mm) {
   std::vector<size_t> finite;
-  ReservePrefaulted(&finite, in.points.size());
+  finite.reserve(in.points.size());
   for (size_t i = 0; i < in.points.size(); ++i) {
     if (in.points[i].allFinite()) finite.push_back(i);
   }
@@ -318,7 +294,7 @@ double MedianDistance(const MeshIndex& index, const Inputs& in, double radius_mm
 
 SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& projector,
                         const Inputs& in, Labelling* labelling, Progress* progress) {
-  const Clock::time_point start = Clock::now();
+  const SteadyTime start = SteadyNow();
   Progress& prog = progress ? *progress : NullProgress();
   SegmentationSummary summary;
   labelling->labels.clear();
@@ -355,39 +331,29 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
       << " mm; check the registration (cadinspect register, its pose.json and flags) and the "
          "scan's units before segmenting";
     summary.message = m.str();
-    summary.total_seconds = Seconds(start);
+    summary.total_seconds = SecondsSince(start);
     return summary;
   }
 
   const size_t n = in.points.size();
   // Points in Morton order: consecutive points share k-d tree leaves, BVH nodes and faces.
   const std::vector<uint32_t> order = SpatialOrder(in.points);
-  // The k-d tree's build is serial: the first touch of the labels (~200 MB of fresh pages, a
-  // tenth of a second or more) runs beside it.
+  const SteadyTime tree_start = SteadyNow();
   std::unique_ptr<KnnIndex> knn;
-  double tree_seconds = 0.0;
+  if (in.rows == 0) knn = std::make_unique<KnnIndex>(in.points, order);
+  summary.index_seconds = SecondsSince(tree_start);
   std::vector<PointLabel>& labels = labelling->labels;
-  tbb::parallel_invoke(
-      [&] {
-        const Clock::time_point tree_start = Clock::now();
-        if (in.rows == 0) knn = std::make_unique<KnnIndex>(in.points, order);
-        tree_seconds = Seconds(tree_start);
-      },
-      [&] {
-        // ~200 bytes per point: 4 KiB page faults one by one would cost a tenth of the run.
-        ReservePrefaulted(&labels, n);
-        labels.resize(n);
-      });
+  labels.resize(n);
   const Labeller labeller(options, projector, in, knn.get());
   tbb::combinable<Scratch> scratch;
   const size_t chunk = std::max<size_t>(8192, n / 50);
-  const Clock::time_point loop_start = Clock::now();
+  const SteadyTime loop_start = SteadyNow();
   for (size_t begin = 0; begin < n; begin += chunk) {
     if (prog.IsCancelled()) {
       labels.clear();
       summary.termination = SegmentationSummary::Termination::kCancelled;
       summary.message = "segmentation cancelled";
-      summary.total_seconds = Seconds(start);
+      summary.total_seconds = SecondsSince(start);
       return summary;
     }
     const size_t end = std::min(n, begin + chunk);
@@ -401,22 +367,13 @@ SegmentationSummary Run(const SegmentationOptions& options, const CadProjector& 
                       });
     prog.Update("segmentation", static_cast<double>(end) / n);
   }
-  const double loop_seconds = Seconds(loop_start);
-  double cpu_neighbourhood = 0.0, cpu_labelling = 0.0;
-  scratch.combine_each([&](const Scratch& s) {
-    cpu_neighbourhood += s.neighbourhood_cpu;
-    cpu_labelling += s.labelling_cpu;
-  });
-  const double cpu = cpu_neighbourhood + cpu_labelling;
-  const double share = cpu > 0.0 ? cpu_neighbourhood / cpu : 0.0;
-  summary.neighbourhood_seconds = tree_seconds + share * loop_seconds;
-  summary.labelling_seconds = (1.0 - share) * loop_seconds;
+  summary.labelling_seconds = SecondsSince(loop_start);
 
   // Counts and coverage.
-  const Clock::time_point coverage_start = Clock::now();
+  const SteadyTime coverage_start = SteadyNow();
   CountLabels(model, in.points, labels, options.coverage_cell_mm, &summary);
-  summary.coverage_seconds = Seconds(coverage_start);
-  summary.total_seconds = Seconds(start);
+  summary.coverage_seconds = SecondsSince(coverage_start);
+  summary.total_seconds = SecondsSince(start);
   summary.termination = SegmentationSummary::Termination::kSuccess;
   std::ostringstream m;
   m << summary.labelled << " of " << summary.points << " points labelled";

@@ -186,8 +186,9 @@ struct SegmentationSummary {
   std::vector<FaceSegmentationStats> faces;  // one per CAD face, faces[i].face_id == i + 1
   bool organised = false;         // an N x N window was used
 
-  double neighbourhood_seconds = 0.0;  // kd-tree build + queries + local fits
-  double labelling_seconds = 0.0;      // candidate faces, exact projection, rule
+  double index_seconds = 0.0;      // k-d tree build (unorganised scans)
+  double labelling_seconds = 0.0;  // the per-point loop: neighbourhood, local fit, candidate
+                                   // faces, exact projection, rule
   double coverage_seconds = 0.0;
   double total_seconds = 0.0;
 

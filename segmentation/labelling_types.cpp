@@ -137,8 +137,8 @@ std::string SegmentationSummary::FullReport() const {
                 unreliable_fits, organised ? "grid-window" : "k-d tree");
   m << line;
   std::snprintf(line, sizeof(line),
-                "  time: neighbourhoods %.3f s, labelling %.3f s, coverage %.3f s, total %.3f s\n",
-                neighbourhood_seconds, labelling_seconds, coverage_seconds, total_seconds);
+                "  time: k-d tree %.3f s, labelling %.3f s, coverage %.3f s, total %.3f s\n",
+                index_seconds, labelling_seconds, coverage_seconds, total_seconds);
   m << line;
   m << "  face   points  unlabelled-near   area_mm2  coverage\n";
   for (const FaceSegmentationStats& f : faces) {

@@ -45,6 +45,7 @@
 #include <string>
 
 #include "common/atomic_file.h"
+#include "common/memory_tuning.h"
 
 namespace {
 
@@ -171,6 +172,7 @@ int Run(const std::string& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cadinspect::TuneProcessMemory();
   if (argc != 2) {
     std::fprintf(stderr, "usage: make_demo_part OUT.igs\n");
     return 2;

@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "common/file_parse.h"
+#include "common/text_parse.h"
 #include "tests/testing/testing.h"
 
 namespace cadinspect {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "common/logging.h"
+#include "common/memory_tuning.h"
 #include "tests/testing/testing.h"
 
 namespace {
@@ -11,6 +12,7 @@ class ReseedListener : public ::testing::EmptyTestEventListener {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cadinspect::TuneProcessMemory();
   ::testing::InitGoogleTest(&argc, argv);
   ::testing::UnitTest::GetInstance()->listeners().Append(new ReseedListener);
   cadinspect::SetLogLevel(cadinspect::LogLevel::kWarning);
