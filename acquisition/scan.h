@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "common/rigid_transform.h"
+
 namespace cadinspect {
 
 struct Scan {
@@ -25,5 +27,9 @@ struct Scan {
   bool organised() const { return rows > 0 && cols > 0; }
   Eigen::AlignedBox3d BoundingBox() const;  // over finite points
 };
+
+// The scan with points, normals and sensor origins mapped by target_from_scan (non-finite
+// points stay as they are); every other field copied.
+Scan TransformScan(const Scan& scan, const RigidTransform& target_from_scan);
 
 }  // namespace cadinspect

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "acquisition/scan.h"
 #include "acquisition/scan_io.h"
 #include "app/command_line.h"
 #include "app/commands.h"

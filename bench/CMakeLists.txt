@@ -17,7 +17,7 @@ endif()
 
 # Scan file read/write speed: 5 M points, binary/ascii PLY and XYZ (issue 2).
 add_executable(bench_io bench_io.cpp)
-target_link_libraries(bench_io PRIVATE cadinspect::acquisition cadinspect_bench_main)
+target_link_libraries(bench_io PRIVATE cadinspect::scan_io cadinspect_bench_main)
 
 # Registration of 1 M points with 30 % clutter, ours vs Open3D point-to-plane + Tukey (issue 5).
 add_executable(bench_registration bench_registration.cpp ${PROJECT_SOURCE_DIR}/tests/registration/analytic_part.cpp)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "acquisition/scan.h"
 #include "common/logging.h"
 #include "common/stopwatch.h"
 #include "inspect/face_inspection.h"

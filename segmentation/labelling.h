@@ -11,7 +11,6 @@
 #include "acquisition/scan.h"
 #include "cad/projection.h"
 #include "common/progress.h"
-#include "common/rigid_transform.h"
 #include "segmentation/local_surface.h"
 
 namespace cadinspect {
@@ -212,8 +211,5 @@ SegmentationSummary RunSegmentation(const SegmentationOptions& options,
 SegmentationSummary RunSegmentation(const SegmentationOptions& options,
                                     const CadProjector& projector, const Scan& scan_in_cad,
                                     Labelling* labelling, Progress* progress = nullptr);
-
-// The scan with points, normals and sensor origins mapped by cad_from_scan.
-Scan TransformScan(const Scan& scan, const RigidTransform& cad_from_scan);
 
 }  // namespace cadinspect

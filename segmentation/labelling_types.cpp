@@ -1,7 +1,4 @@
-// SegmentationOptions::Check, the enums' names, the summary's reports and TransformScan.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+// SegmentationOptions::Check, the enums' names and the summary's reports.
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -147,27 +144,6 @@ std::string SegmentationSummary::FullReport() const {
     m << line;
   }
   return m.str();
-}
-
-Scan TransformScan(const Scan& scan, const RigidTransform& cad_from_scan) {
-  Scan out;  // every field of Scan: the three point arrays transformed, the rest copied
-  out.intensity = scan.intensity;
-  out.rows = scan.rows;
-  out.cols = scan.cols;
-  out.extra = scan.extra;
-  // Written once each, in parallel (a million points: the copy-then-transform was 0.1 s on
-  // one core between registration and segmentation).
-  auto moved = [](const std::vector<Eigen::Vector3d>& in, std::vector<Eigen::Vector3d>* to, auto&& map) {
-    to->resize(in.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, in.size(), 16384), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t i = r.begin(); i != r.end(); ++i) (*to)[i] = map(in[i]);
-    });
-  };
-  auto place = [&](const Eigen::Vector3d& p) { return p.allFinite() ? Eigen::Vector3d(cad_from_scan * p) : p; };
-  moved(scan.points, &out.points, place);
-  moved(scan.normals, &out.normals, [&](const Eigen::Vector3d& n) { return cad_from_scan.Rotate(n); });
-  moved(scan.sensor_origins, &out.sensor_origins, place);
-  return out;
 }
 
 }  // namespace cadinspect

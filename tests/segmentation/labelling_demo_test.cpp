@@ -3,6 +3,7 @@
 // in labelling_real_test.cpp.
 #include <cmath>
 
+#include "acquisition/scan.h"
 #include "acquisition/scan_io.h"
 #include "acquisition/simulator.h"
 #include "acquisition/truth_io.h"

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "acquisition/scan.h"
 #include "acquisition/simulator.h"
 #include "cad/cad_reader.h"
 #include "segmentation/labelling.h"

@@ -478,18 +478,5 @@ TEST(RunSegmentation, BadOptionsAndBadGridAreReported) {
   EXPECT_THAT(s.message, ::testing::HasSubstr("rows * cols"));
 }
 
-TEST(TransformScan, MapsPointsNormalsAndSensorOrigins) {
-  Scan scan;
-  scan.points = {Eigen::Vector3d(1, 0, 0)};
-  scan.normals = {Eigen::Vector3d(0, 0, 1)};
-  scan.sensor_origins = {Eigen::Vector3d(0, 0, 100)};
-  const RigidTransform t = RigidTransform::FromTranslationEulerDeg(Eigen::Vector3d(1, 2, 3),
-                                                                   Eigen::Vector3d(90, 0, 0));
-  const Scan out = TransformScan(scan, t);
-  EXPECT_THAT(out.points[0], EigenNear(t * scan.points[0], 1e-12));
-  EXPECT_THAT(out.normals[0], EigenNear(t.Rotate(scan.normals[0]), 1e-12));
-  EXPECT_THAT(out.sensor_origins[0], EigenNear(t * scan.sensor_origins[0], 1e-12));
-}
-
 }  // namespace
 }  // namespace cadinspect
