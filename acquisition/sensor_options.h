@@ -1,7 +1,9 @@
 #pragma once
 // The simulated laser profile sensor, its gantry motion, rotary-table views, error model and
-// fixture (seed paper 002 §3: synchronised scanning, profile sensor moved by a CMM gantry;
-// error sources of 003 and 000 §1.2). Loadable from YAML (sensor.yaml).
+// fixture ("Visual system for fast and automated inspection of 3D parts" §3: synchronised scanning,
+// profile sensor moved by a CMM gantry; error sources from "Design and analysis of a 3D laser
+// scanner" and "Numerically Controlled Machining From Three Dimensional Machine Vision Data" §1.2;
+// see docs/references.md). Loadable from YAML (sensor.yaml).
 //
 // Frames. The machine (gantry) frame has z up; the sensor looks down along -z and its laser
 // fans in the x-z plane (the profile direction is x), the gantry moves it along the scan
@@ -98,8 +100,8 @@ struct SensorOptions {
 
   // --- error model ---
   // Range noise sigma along the ray at range standoff_mm and normal incidence, mm, >= 0
-  // (0.025 mm: the paper's sensor class). Grows as (range / standoff)^2 (triangulation) and as
-  // cos(incidence)^-noise_incidence_exponent.
+  // (0.025 mm: the sensor class of the inspection paper). Grows as (range / standoff)^2
+  // (triangulation) and as cos(incidence)^-noise_incidence_exponent.
   double range_sigma_mm = 0.025;
   // Exponent of the incidence growth of sigma, >= 0. With 1 the noise measured along the
   // surface normal is independent of the incidence angle.

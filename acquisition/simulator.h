@@ -1,8 +1,8 @@
 #pragma once
-// The synchronised-scan laser range sensor simulator (issue 4; seed paper 002 §3): a profile
-// sensor moved by a gantry over the part (and its fixture), optionally in several rotary-table
-// views, measuring the DEFECTIVE part with a triangulation error model. It is how every later
-// stage is tested against truth.
+// The synchronised-scan laser range sensor simulator ("Visual system for fast and automated
+// inspection of 3D parts" §3, docs/references.md): a profile sensor moved by a gantry over the part
+// (and its fixture), optionally in several rotary-table views, measuring the DEFECTIVE part with a
+// triangulation error model. It is how every later stage is tested against truth.
 //
 // Per ray: first hit on the part tessellation (MeshIndex::Intersect) or the fixture; a part hit
 // is refined onto the exact NURBS face and then onto the defective surface p = foot + d(foot) n

@@ -2,7 +2,7 @@
 // Ground truth of a simulated scan and its files: truth.json (pose, counts, what was simulated)
 // plus a companion CSV with one row per scan point.
 //
-// Output contract (issue 4): truth.json holds "cad_from_scan" (4x4, row-major, as 4 rows of 4
+// Output contract: truth.json holds "cad_from_scan" (4x4, row-major, as 4 rows of 4
 // numbers) and "points_csv" naming the companion CSV (relative to the JSON's folder), whose
 // header starts `index,face_id,true_deviation_mm`, `index` being the 0-based position of the
 // point in the scan file. Per-point truth goes to the CSV, not to PLY properties, so that the

@@ -1,5 +1,5 @@
 // `cadinspect deviation`: per-point signed distance of an already aligned scan to the exact
-// CAD surfaces (issue 3) — CloudCompare's cloud-to-mesh distance, against the true NURBS.
+// CAD surfaces — CloudCompare's cloud-to-mesh distance, against the true NURBS.
 //
 // dev.csv: header "index,face_id,signed_distance_mm,foot_x,foot_y,foot_z,u,v", then one row
 // per point of the scan file in file order (index: the point's 0-based position in the
@@ -110,8 +110,8 @@ int RunDeviationCommand(const std::vector<std::string>& args) {
   // one, so the points of a range of rows are consecutive in the scan. The rows go in rounds
   // (WriteRowsInParallel): a round's points are projected (ProjectBatch: in Morton order),
   // its rows formatted in parallel blocks and written while the next round is projected.
-  // Memory stays small and in cache (all results at once were 90 MB of fresh pages per
-  // million points).
+  // Memory stays small and in cache (all results at once would be ~90 bytes of fresh pages
+  // per point).
   const size_t rows = scan.size() + dropped.size();
   auto dropped_before = [&](size_t row) {
     return static_cast<size_t>(std::lower_bound(dropped.begin(), dropped.end(), row) - dropped.begin());

@@ -1,5 +1,5 @@
 // `cadinspect inspect`: registration -> segmentation -> statistics, form fits and verdict
-// (issue 7). Writes DIR/result.json, DIR/faces.csv, DIR/points.csv (reports/result_files.h,
+// Writes DIR/result.json, DIR/faces.csv, DIR/points.csv (reports/result_files.h,
 // docs/result_schema.md) and, unless --report leaves pdf out, DIR/report.pdf with its images
 // and histograms.csv (reports/pdf_report.h);
 // prints the per-face table and the verdict; exits with the verdict code 0 / 10 / 20 / 30

@@ -58,7 +58,7 @@ Scan AlignedScan(const Scan& scan, const RegistrationSummary& s, const CadProjec
 }  // namespace
 
 int RunRegisterCommand(const std::vector<std::string>& args) {
-  CLI::App app("Register a scan to its CAD model (robust LMedS-ICP, paper §4); writes pose.json. "
+  CLI::App app("Register a scan to its CAD model (robust LMedS-ICP); writes pose.json. "
                "Exit 0 reliable pose, 30 pose flagged unreliable, 3 unusable input", kName);
   std::string cad_path, scan_path, out_path, aligned_path, units_text = "mm", initial_path, coarse_text = "auto";
   bool verbose = false, no_exact = false;

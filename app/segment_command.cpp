@@ -1,6 +1,7 @@
-// `cadinspect segment`: label every scan point with its CAD face (issue 6, paper §5) and write
-// labels.csv. The pose comes from `cadinspect register` (--pose pose.json), from a registration
-// run here (--register), or the scan is already in the CAD frame (--aligned).
+// `cadinspect segment`: label every scan point with its CAD face ("Visual system for fast and
+// automated inspection of 3D parts" §5, docs/references.md) and write labels.csv. The pose comes
+// from `cadinspect register` (--pose pose.json), from a registration run here (--register), or the
+// scan is already in the CAD frame (--aligned).
 //
 // Exit 0 on success, 2 usage or bad options, 3 unreadable input or a pose that does not fit
 // (segmentation refuses, pointing at registration), 4 internal error or cancelled.
@@ -75,7 +76,7 @@ Status WriteLabelsCsv(const std::string& path, const Labelling& labelling) {
 
 int RunSegmentCommand(const std::vector<std::string>& args) {
   CLI::App app("Label every scan point with its CAD face by distance and normal/curvature "
-               "agreement (paper §5); writes labels.csv", kName);
+               "agreement; writes labels.csv", kName);
   std::string cad_path, scan_path, pose_path, out_path, units_text = "mm";
   bool run_registration = false, aligned = false, verbose = false;
   SegmentationOptions o;

@@ -1,4 +1,4 @@
-// `cadinspect simulate`: a virtual laser scan of a CAD model with known truth (issue 4).
+// `cadinspect simulate`: a virtual laser scan of a CAD model with known truth.
 //
 // Writes the scan (sensor frame; format from the --out extension, binary PLY for .ply) and
 // truth.json + its companion CSV (acquisition/truth_io.h). Nothing is written unless every

@@ -1,5 +1,5 @@
 // cadinspect-view: the viewer's own executable, started by `cadinspect view` (app/view_command.cpp)
-// with the same arguments. Qt and VTK (~110 shared libraries, ~0.1 s to load and relocate at
+// with the same arguments. Qt and VTK (some hundred shared libraries to load and relocate at
 // every start) are linked only here, not into cadinspect.
 
 #include <CLI/CLI.hpp>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end `cadinspect deviation` (issue 3): signed distance of ~1 M simulated points of the
+# End-to-end `cadinspect deviation`: signed distance of ~1 M simulated points of the
 # NIST CTC-02 STEP part (664 faces, ../shared/realdata) to its exact faces, reading the STEP
 # and the scan included, dev.csv written. Goal: >= 1.5 M points/s on 2 cores.
 # Runs three times: first with an empty model cache (WORK_DIR/model-cache: the STEP file is

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end `cadinspect inspect` (issue 7): ~1 M simulated points (sigma 0.025 mm, no
+# End-to-end `cadinspect inspect`: ~1 M simulated points (sigma 0.025 mm, no
 # outliers) of the NIST CTC-02 STEP part (664 faces: B-splines, cylinders, planes, cones; from
 # ../shared/realdata), without PDF. Target: <= 5 s wall on 2 cores, peak memory <= 1.5 GB.
 # Prints the wall time and peak RSS (/usr/bin/time -v) and the per-stage times that

@@ -1,4 +1,4 @@
-// Scan file I/O speed (issue 2): write and read a 5 M-point scan (xyz + normals) as binary
+// Scan file I/O speed: write and read a 5 M-point scan (xyz + normals) as binary
 // PLY (float32 and float64), ascii PLY and XYZ. Figures are bytes of file per second.
 // Run: build/bench/bench_io [--benchmark_filter=Read]; files go to $TMPDIR (default /tmp).
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Registration speed and accuracy (issue 5): 1 M points, 30 % clutter outliers, a start
+// Registration speed and accuracy: 1 M points, 30 % clutter outliers, a start
 // 10 deg / 5 mm off the truth, on the demo part (fixtures/demo/demo_part.igs). Ours (LMedS-ICP
 // on the tessellation, exact-NURBS point-to-plane refinement, coarse stage off and on) side by
 // side with Open3D's point-to-plane ICP with a Tukey kernel on the same scan (target: 1 M

@@ -1,4 +1,4 @@
-// PDF report speed (issue 8): a 55-face part (50 top tiles + 5) with 1 M inspected points,
+// PDF report speed: a 55-face part (50 top tiles + 5) with 1 M inspected points,
 // A4, every face section. Target: <= 2 s on 2 cores. The PDF of the last run is left at
 // $TMPDIR/cadinspect_bench_report.pdf for looking at.
 

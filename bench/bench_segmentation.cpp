@@ -1,4 +1,4 @@
-// Segmentation speed (issue 6): 1 M registered points on a >= 50-face NURBS model, target
+// Segmentation speed: 1 M registered points on a >= 50-face NURBS model, target
 // <= 3 s on 2 cores for neighbourhood fits + exact projection + labelling; and the k-d tree
 // build / 20-NN query rates of nanoflann (used) against FLANN (benchmark only).
 //
@@ -90,7 +90,7 @@ std::vector<Eigen::Vector3d> Thinned(size_t stride) {
   return out;
 }
 
-// Arg: thinning stride of the 1 M cloud (1: the issue's figure).
+// Arg: thinning stride of the 1 M cloud (1: the whole cloud, the target's figure).
 void BM_Segmentation(benchmark::State& state) {
   const CadModel& model = BossPlate();
   Status status;

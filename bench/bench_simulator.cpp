@@ -1,4 +1,4 @@
-// Scan simulator speed (issue 4): ~1 M simulated points on a 50-face model, target <= 3 s on
+// Scan simulator speed: ~1 M simulated points on a 50-face model, target <= 3 s on
 // 2 cores. The model is built from exact analytic faces (no OpenCASCADE): a 120 x 120 x 10 mm
 // plate (6 planes) carrying 22 pins, each a cylinder (R 5, 15 mm high) capped by a hemisphere:
 // 50 faces, planes, cylinders and spheres. One gantry view, 1000 points per profile, a profile

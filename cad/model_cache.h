@@ -1,9 +1,10 @@
 #pragma once
 // Read CAD models kept in a cache directory: a binary copy of the CadModel (faces with their
-// NURBS or OpenCASCADE surface records, trims and primitives, the tessellation) and of its CadReadSummary, so that reading
-// the same file again with the same options costs a file read (~10 ms on NIST CTC-02) instead
-// of OpenCASCADE's parse, meshing and conversion (~1.4 s). ReadCadModel uses it when
-// CadReadOptions::cache_dir is set; the commands set it from DefaultCadCacheDirectory().
+// NURBS or OpenCASCADE surface records, trims and primitives, the tessellation) and of its
+// CadReadSummary, so that reading the same file again with the same options costs a file read
+// instead of OpenCASCADE's parse, meshing and conversion (two orders of magnitude more;
+// bench/README.md). ReadCadModel uses it when CadReadOptions::cache_dir is set; the commands set
+// it from DefaultCadCacheDirectory().
 //
 // The key covers the CAD file's bytes, every CadReadOptions field that changes the model, the
 // cache format version and the running executable (path, size, modification time): a rebuilt

@@ -1,6 +1,7 @@
 #pragma once
 // Exact NURBS surface with our own evaluator (Cox–de Boor with derivatives, Piegl & Tiller
-// A2.3/A3.6/A4.4): point, first and second partial derivatives, normal, K and H (paper §5.2).
+// A2.3/A3.6/A4.4): point, first and second partial derivatives, normal, K and H ("Visual system for
+// fast and automated inspection of 3D parts" §5.2; docs/references.md).
 
 #include <Eigen/Core>
 #include <string>

@@ -1,8 +1,9 @@
 #pragma once
-// Orthogonal-distance (maximum-likelihood) least-squares fits of plane, sphere, cylinder and
-// cone to 3D points, optionally weighted: thesis 000 ch. 2 (§2.1 plane by the scatter matrix,
-// §2.2 cylinder and §2.3 sphere by Levenberg–Marquardt from an algebraic start). The weights
-// let M-estimators (inspect/form_fit.h) run IRLS on top of these fits.
+// Orthogonal-distance (maximum-likelihood) least-squares fits of plane, sphere, cylinder and cone
+// to 3D points, optionally weighted: "Numerically Controlled Machining From Three Dimensional
+// Machine Vision Data" ch. 2 (docs/references.md; §2.1 plane by the scatter matrix, §2.2 cylinder
+// and §2.3 sphere by Levenberg–Marquardt from an algebraic start). The weights let M-estimators
+// (inspect/form_fit.h) run IRLS on top of these fits.
 //
 // Every fit minimises sum_i w_i d_i^2 where d_i is the signed orthogonal distance of point i to
 // the surface; residuals are reported with the sign convention of each struct below.

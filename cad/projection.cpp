@@ -145,8 +145,9 @@ struct NewtonResult {
   int iterations = 0;
 };
 
-// Newton on f(u, v) = |s(u, v) - p|^2 from uv_seed, clamped to the domain (wrapped where
-// periodic), with halving of uphill steps (paper §5.1 uses the Gauss-Newton part only).
+// Newton on f(u, v) = |s(u, v) - p|^2 from uv_seed, clamped to the domain (wrapped where periodic),
+// with halving of uphill steps ("Visual system for fast and automated inspection of 3D parts" §5.1
+// uses the Gauss-Newton part only).
 template <class Surface>
 NewtonResult RunNewton(const PreparedFace& pf, const Surface& s, const Eigen::Vector3d& p,
                        const Eigen::Vector2d& uv_seed, const ProjectionOptions& options) {
@@ -343,7 +344,7 @@ SurfaceProjection ProjectOntoFace(const PreparedFace& pf, const Eigen::Vector3d&
 CadProjector::CadProjector(const CadModel& model, const ProjectionOptions& options,
                            std::unique_ptr<MeshIndex> index)
     : model_(model), options_(options), index_(std::move(index)) {
-  // Prepared in parallel (trim grids, periodicity tests: 0.05 s serially on NIST CTC-02).
+  // Prepared in parallel (trim grids, periodicity tests: a serial gap on a many-face model).
   std::vector<std::optional<PreparedFace>> prepared(model.faces.size());
   tbb::parallel_for(size_t{0}, prepared.size(), [&](size_t k) { prepared[k].emplace(model.faces[k]); });
   prepared_.reserve(prepared.size());

@@ -1,6 +1,7 @@
 #pragma once
-// Point-to-NURBS projection (paper §5.1): seed (u, v) from the closest tessellation triangle,
-// then Newton iterations on min |r - s(u, v)|^2 inside the trimmed face.
+// Point-to-NURBS projection ("Visual system for fast and automated inspection of 3D parts" §5.1,
+// docs/references.md): seed (u, v) from the closest tessellation triangle, then Newton iterations
+// on min |r - s(u, v)|^2 inside the trimmed face.
 
 #include <Eigen/Core>
 #include <limits>

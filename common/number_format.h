@@ -10,8 +10,8 @@ namespace cadinspect {
 // Appends the shortest decimal text that reads back to exactly v ("nan", "inf", "-inf" for
 // non-finite values).
 void AppendDouble(std::string* out, double v);
-// Appends v with `decimals` (0..9) digits after the point, through integer arithmetic (~2.5x
-// faster than std::to_chars(fixed), bench/bench_result_files). Same text as to_chars except
+// Appends v with `decimals` (0..9) digits after the point, through integer arithmetic (faster
+// than std::to_chars(fixed): bench/bench_result_files). Same text as to_chars except
 // that the last digit can differ by one where v * 10^decimals lies within ~1e-4 of a half
 // unit (it is rounded to double first); |v| >= 1e9 and non-finite values ("nan", "inf",
 // "-inf") go through to_chars.
@@ -25,7 +25,7 @@ void AppendFixedTrimmed(std::string* out, double v, int decimals);
 char* WriteFixedTrimmed(char* p, double v, int decimals);  // at p as WriteFixed
 // Appends exactly std::to_chars(v, std::chars_format::general, precision)'s text (printf
 // "%.<precision>g": `precision` significant digits, trailing zeros dropped, exponent form
-// below 1e-4 and from 10^precision), ~2x faster (bench/bench_result_files): the digits are
+// below 1e-4 and from 10^precision), faster (bench/bench_result_files): the digits are
 // the exact product |v| * 10^k (k = precision - 1 - decimal exponent) in 128-bit integers,
 // rounded. to_chars itself formats exact ties, zeros, non-finite and subnormal values,
 // precision outside [0, 17] and k outside [0, 27] (|v| >= 10^precision or below

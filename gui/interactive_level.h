@@ -1,7 +1,7 @@
 #pragma once
 // The scene's interactive level of detail: what the viewer draws while the view moves, so that
 // a frame of a million points and a 100 k-triangle CAD model stays under 100 ms on a software
-// renderer (llvmpipe transforms vertices on one thread at ~0.3-0.5 us each). At rest the scene
+// renderer (llvmpipe transforms vertices on one thread). At rest the scene
 // draws everything at full resolution.
 
 #include <Eigen/Core>

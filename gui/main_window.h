@@ -1,7 +1,8 @@
 #pragma once
-// The viewer's main window (seed paper Fig. 5, done better): 3D view, face list with verdict
-// colours, tolerance interval / threshold / segments / outlier controls, legend, the global
-// (Fig. 7) and local reports, histogram, exports.
+// The viewer's main window (the display of "Visual system for fast and automated inspection of 3D
+// parts" Fig. 5, done better): 3D view, face list with verdict colours, tolerance interval /
+// threshold / segments / outlier controls, legend, the global (Fig. 7) and local reports,
+// histogram, exports.
 
 #include <QMainWindow>
 #include <memory>

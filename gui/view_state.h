@@ -1,8 +1,8 @@
 #pragma once
-// The viewer's state without a window (seed paper §6, Fig. 5): which points are shown, in
-// which colours, the tolerance interval / threshold being looked at, the selected face, and
-// the counts and reports the panels display. Qt and VTK only render what this computes, so
-// everything here is testable headless.
+// The viewer's state without a window ("Visual system for fast and automated inspection of 3D
+// parts" §6, Fig. 5): which points are shown, in which colours, the tolerance interval / threshold
+// being looked at, the selected face, and the counts and reports the panels display. Qt and VTK
+// only render what this computes, so everything here is testable headless.
 
 #include <Eigen/Core>
 #include <string>
@@ -90,8 +90,8 @@ class ViewState {
   ColourScale MakeScale(double lower_mm, double upper_mm) const;
 
   const InspectionResult& result_;
-  // Per point, packed from result_.points once (a PointRecord is ~130 bytes; recolouring a
-  // million of them after an interval edit should not stream 130 MB): the face label and the
+  // Per point, packed from result_.points once (a PointRecord is over a hundred bytes;
+  // recolouring after an interval edit should not stream them all): the face label and the
   // deviation to colour, NaN for points without one (unlabelled, outliers, not inspected).
   std::vector<int> point_face_;
   std::vector<double> point_deviation_;

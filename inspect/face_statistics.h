@@ -1,8 +1,9 @@
 #pragma once
-// Per-face deviation statistics (issue 7 §2; seed paper Fig. 7 "Rapport de tolérances"): the
-// three counts (points, outliers, non-outliers), mean, variance, sigma, min, max of the
-// non-outliers, plus median, RMS, percentiles, share inside the band, Cp/Cpk, coverage and the
-// worst excess / deficit with their location.
+// Per-face deviation statistics (the per-surface report of "Visual system for fast and automated
+// inspection of 3D parts", Fig. 7 "Rapport de tolérances"): the three counts (points, outliers,
+// non-outliers), mean, variance, sigma, min, max of the non-outliers, plus median, RMS,
+// percentiles, share inside the band, Cp/Cpk, coverage and the worst excess / deficit with their
+// location.
 
 #include <Eigen/Core>
 #include <cstddef>

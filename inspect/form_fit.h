@@ -1,9 +1,10 @@
 #pragma once
-// Robust form fits of plane, cylinder, sphere and cone faces (issue 7 §3; thesis 000 §2.4):
-// orthogonal-distance least squares (cad/primitive_fit.h, Levenberg–Marquardt), then IRLS with
-// Huber's M-estimator and a redescending Tukey biweight; form error = peak-to-valley of the
-// robust fit's residuals over its inliers; minimum-zone (Chebyshev) flatness for planes;
-// fitted parameters compared with the CAD's nominal Primitive.
+// Robust form fits of plane, cylinder, sphere and cone faces ("Numerically Controlled Machining
+// From Three Dimensional Machine Vision Data" §2.4, docs/references.md): orthogonal-distance least
+// squares (cad/primitive_fit.h, Levenberg–Marquardt), then IRLS with Huber's M-estimator and a
+// redescending Tukey biweight; form error = peak-to-valley of the robust fit's residuals over its
+// inliers; minimum-zone (Chebyshev) flatness for planes; fitted parameters compared with the CAD's
+// nominal Primitive.
 //
 // Breakdown points: least squares 1/n (one gross point moves it arbitrarily, thesis eq. 2.27);
 // M-estimators of location with a fixed scale bound the influence of each point (Huber:

@@ -33,7 +33,8 @@ enum class PointStatus {
 const char* ToString(PointStatus status);  // "in_band", "above", "below", "outlier", "unlabelled", "not_inspected"
 bool FromString(const std::string& text, PointStatus* status);
 
-// One scan point (the paper's "Rap Geom Locale" record), in the CAD frame.
+// One scan point (the "Rap Geom Locale" record of "Visual system for fast and automated inspection
+// of 3D parts", docs/references.md), in the CAD frame.
 struct PointRecord {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   Eigen::Vector3d p_in_cad = Eigen::Vector3d::Zero();  // mm

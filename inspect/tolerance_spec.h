@@ -1,5 +1,5 @@
 #pragma once
-// Tolerance specification (issue 7 §1): a default deviation band, per-face bands, form and
+// Tolerance specification: a default deviation band, per-face bands, form and
 // size tolerances, coverage requirements, the outlier distance and the gating policy. Read
 // from YAML (JSON accepted: it is parsed as YAML flow style). Every value is held in mm.
 //

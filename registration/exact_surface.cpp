@@ -16,8 +16,8 @@ class ExactSurface : public SurfaceModel {
   explicit ExactSurface(const CadProjector& projector) : projector_(projector) {}
   // In rounds of 64 k points taken in Morton order of the whole set (nearby queries together,
   // as ProjectBatch would order them), reusing one projection buffer: projecting all at once
-  // into a fresh 90 MB buffer per million points cost 0.4 s more in the registration's final
-  // residuals (page faults, and results written all over it).
+  // into a fresh buffer of ~90 bytes per point costs page faults and scatters the results
+  // over it (the registration's final residuals are the largest call).
   void Closest(const std::vector<Eigen::Vector3d>& points, double max_distance_mm,
                std::vector<SurfacePoint>* out) const override {
     constexpr size_t kRound = size_t{1} << 16;

@@ -1,6 +1,6 @@
 #pragma once
-// Deviation colour scales shared by the reports and the GUI (no OpenCV/VTK types here).
-// Two modes from the seed paper §6 (/work/shared/seeds/002_b89cd505de286bd8.txt):
+// Deviation colour scales shared by the reports and the GUI (no OpenCV/VTK types here). Two modes
+// from "Visual system for fast and automated inspection of 3D parts" §6 (docs/references.md):
 //  - tolerance band ("Intervalle Tolérance"): discrete steps with edges at the band limits
 //    and at user-set display limits; deficit side (negative = material missing) in blues,
 //    in band in greens, excess side (positive = excess material) in yellows to reds;

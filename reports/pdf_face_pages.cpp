@@ -1,5 +1,6 @@
-// One page per inspected face of the PDF report: close-up colour map, the seed paper's Fig. 7
-// statistics block, the histogram with the band limits, and the form-fit results.
+// One page per inspected face of the PDF report: close-up colour map, the statistics block of
+// "Visual system for fast and automated inspection of 3D parts" Fig. 7, the histogram with the band
+// limits, and the form-fit results.
 
 #include <algorithm>
 #include <cmath>

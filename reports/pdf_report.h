@@ -1,5 +1,5 @@
 #pragma once
-// The PDF conformance report of an inspection (issue 8), written with libharu:
+// The PDF conformance report of an inspection, written with libharu:
 //  page 1  part / CAD file, scan file and point count, inspection date, software version,
 //          tolerance spec, the verdict in large coloured type with its reasons, the
 //          registration summary (inlier %, residual, pose uncertainty), faces needing
@@ -8,8 +8,8 @@
 //  then    the face table (id, name, type, band, points, mean, sigma, min, max, % in band,
 //          form error, verdict) and the part row;
 //  then    one page per inspected face: close-up colour map on its worst point with
-//          whiskers, histogram with the band limits, the seed paper's Fig. 7 statistics
-//          block and the form-fit results.
+//          whiskers, histogram with the band limits, the statistics block of Fig. 7 of
+//          "Visual system for fast and automated inspection of 3D parts" and the form-fit results.
 // Page numbers "page i of n", an embedded DejaVu Sans font, A4 or Letter, bookmarks.
 // Two runs on the same result give the same bytes except the info dictionary's CreationDate.
 

@@ -316,7 +316,7 @@ void DrawFaceTable(Context& ctx) {
       y += kRowHeight;
     }
     ctx.canvas.Text(kMargin, y + 14,
-                    "Mean, σ, min, max and % in band over the non-outlier points of each face (seed paper Fig. 7); "
+                    "Mean, σ, min, max and % in band over the non-outlier points of each face; "
                     "form: peak-to-valley of the robust fit's residuals.",
                     PdfFont::kRegular, 7, kMuted);
   }

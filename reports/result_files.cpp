@@ -434,7 +434,7 @@ Status WriteResultFiles(const std::string& dir, const InspectionResult& result, 
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) return Status::InvalidInput(dir + ": cannot create the output directory");
-  // result.json's text (~0.1 s for a 664-face part, on one core) is built on a TBB worker
+  // result.json's text (one core's work, proportional to the faces) is built on a TBB worker
   // while faces.csv and points.csv are written.
   std::string json_text;
   tbb::task_group json_task;

@@ -14,9 +14,10 @@ namespace cadinspect {
 struct LocalFitOptions {
   // Fewer neighbours (after robust rejection) than this: the estimate is unreliable, points.
   int min_neighbours = 8;
-  // 1-sigma noise of the sensor along the surface normal, mm (0.025 mm: the seed paper's
-  // laser range finder "about 25 micrometers at best", the simulator's default). Sets the
-  // inlier band of the robust fit together with the neighbourhood's own residual scale.
+  // 1-sigma noise of the sensor along the surface normal, mm (0.025 mm: the laser range finder of
+  // "Visual system for fast and automated inspection of 3D parts", "about 25 micrometers at best",
+  // the simulator's default). Sets the inlier band of the robust fit together with the
+  // neighbourhood's own residual scale.
   double sensor_sigma_mm = 0.025;
   // Neighbours farther from the fit than this many sigma (sigma = max(sensor_sigma_mm,
   // 1.4826 MAD of the residuals)) are rejected and the fit repeated (spikes, a neighbour face

@@ -103,8 +103,8 @@ TEST(Simulator, NoiseOnPlaneMatchesConfiguredSigma) {
     // The truth's noisy deviation is the same distance (tangent plane of a plane: exact).
     ASSERT_NEAR(r.truth.points[i].measured_deviation_mm, PlaneDistance(face, p), 1e-9);
   }
-  // Issue 4: sigma of (distance - true deviation) within 10 % of the configured sigma. With
-  // a 10 deg fan over a flat part ranges differ from the stand-off by < 1 %, so the raw
+  // The simulator's contract: sigma of (distance - true deviation) within 10 % of the configured
+  // sigma. With a 10 deg fan over a flat part ranges differ from the stand-off by < 1 %, so the raw
   // sigma is the configured one up to 2 % and the sampling error (1 / sqrt(2 N) < 0.3 %).
   EXPECT_NEAR(StdDev(residual), 0.025, 0.1 * 0.025);
   // Normalised by the per-point model sigma: 1 up to the sampling error (3 % is > 10 sigma).

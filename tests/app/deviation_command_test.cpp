@@ -1,4 +1,4 @@
-// `cadinspect deviation`: the dev.csv contract of issue 3, run through the real binary on a
+// `cadinspect deviation`: the dev.csv contract, run through the real binary on a
 // STEP part with known geometry.
 #include <cmath>
 #include <filesystem>

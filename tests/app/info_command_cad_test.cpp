@@ -1,4 +1,4 @@
-// `cadinspect info MODEL`: the CAD-model output contract of issue 3, run through the binary.
+// `cadinspect info MODEL`: the CAD-model output contract, run through the binary.
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-// `cadinspect info`: the output contract of issue 2, run through the real binary.
+// `cadinspect info`: the output contract, run through the real binary.
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>

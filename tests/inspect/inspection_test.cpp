@@ -1,5 +1,5 @@
 // RunInspection end to end on the simulated demo part (fixtures/demo: IGES part, sensor and
-// tolerance spec; defects as in defects_*.yaml), against the simulator's truth (issue 7).
+// tolerance spec; defects as in defects_*.yaml), against the simulator's truth.
 #include "inspect/inspection.h"
 
 #include <cmath>

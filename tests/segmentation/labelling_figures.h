@@ -1,6 +1,6 @@
 #pragma once
-// The issue's accuracy figures of a segmentation against the simulator's truth (issue 6,
-// "Accuracy"), and the diagnostics that say where a labelling goes wrong.
+// The accuracy figures of a segmentation against the simulator's truth, and the diagnostics that
+// say where a labelling goes wrong.
 
 #include <Eigen/Core>
 #include <string>

@@ -1,4 +1,4 @@
-// The issue's accuracy figures (issue 6, "Accuracy") on real multi-face models from
+// The segmentation's accuracy figures on real multi-face models from
 // ../shared/realdata: each part is scanned by the project's simulator (range noise 0.025 mm at
 // stand-off, 30 % spurious points: speckle spikes, multipath and fixture clutter from the
 // table and two clamps), labelled at the true pose with the default SegmentationOptions, and

@@ -93,7 +93,7 @@ testing::SampledCloud Cloud(const CadModel& model, const CadProjector& projector
 }
 
 void ExpectIssueAccuracy(const Accuracy& a) {
-  // The issue's thresholds (issue 6, "Accuracy"), as stated.
+  // The segmentation's accuracy goals, as stated.
   EXPECT_GE(a.interior_correct, 0.995) << a.interior << " interior points";
   EXPECT_GE(a.all_correct, 0.97) << a.surface << " surface points";
   EXPECT_LE(a.mislabelled, 0.003);
