@@ -17,3 +17,12 @@ cadinspect_add_test(app batch_command_test SOURCES batch_command_test.cpp
 cadinspect_add_test(app spc_command_test SOURCES spc_command_test.cpp DEPS cadinspect_small_scans)
 cadinspect_add_test(app slurm_batch_test SOURCES slurm_batch_test.cpp
   DEPS cadinspect_small_scans nlohmann_json::nlohmann_json)
+# The register and report commands run through the real binary (their libraries' tests are in
+# tests/registration and tests/reports).
+cadinspect_add_test(app register_command_test
+  SOURCES register_command_test.cpp ${PROJECT_SOURCE_DIR}/tests/registration/cad_part.cpp
+  DEPS cadinspect::registration registration_analytic_part nlohmann_json::nlohmann_json)
+cadinspect_add_test(app report_command_test
+  SOURCES report_command_test.cpp ${PROJECT_SOURCE_DIR}/tests/reports/synthetic_result.cpp
+  DEPS cadinspect::reports nlohmann_json::nlohmann_json)
+add_dependencies(app_report_command_test cadinspect)

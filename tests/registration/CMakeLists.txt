@@ -27,8 +27,6 @@ cadinspect_add_test(registration registration_real_test SOURCES registration_rea
   DEPS cadinspect::registration cadinspect::acquisition registration_analytic_part)
 cadinspect_add_test(registration registration_any_pose_test SOURCES registration_any_pose_test.cpp
   DEPS cadinspect::registration registration_analytic_part)
-cadinspect_add_test(registration register_command_test SOURCES register_command_test.cpp cad_part.cpp
-  DEPS cadinspect::registration registration_analytic_part nlohmann_json::nlohmann_json)
 cadinspect_add_test(registration scene_registration_test SOURCES scene_registration_test.cpp cad_part.cpp scene_fixture.cpp
   DEPS cadinspect::registration cadinspect::acquisition registration_analytic_part)
 cadinspect_add_test(registration face_offsets_test SOURCES face_offsets_test.cpp

@@ -5,8 +5,5 @@ cadinspect_add_test(reports render_test SOURCES render_test.cpp DEPS cadinspect:
 cadinspect_add_test(reports pdf_report_test SOURCES pdf_report_test.cpp synthetic_result.cpp DEPS cadinspect::reports)
 cadinspect_add_test(reports report_images_test SOURCES report_images_test.cpp synthetic_result.cpp DEPS cadinspect::reports)
 cadinspect_add_test(reports result_files_test SOURCES result_files_test.cpp synthetic_result.cpp DEPS cadinspect::reports)
-cadinspect_add_test(reports report_command_test SOURCES report_command_test.cpp synthetic_result.cpp
-  DEPS cadinspect::reports nlohmann_json::nlohmann_json)
-add_dependencies(reports_report_command_test cadinspect)
 cadinspect_add_test(reports qif_results_test SOURCES qif_results_test.cpp synthetic_result.cpp DEPS cadinspect::reports)
 add_dependencies(reports_qif_results_test cadinspect)
