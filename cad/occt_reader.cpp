@@ -21,7 +21,6 @@
 #include <XSControl_WorkSession.hxx>
 #include <tbb/parallel_for.h>
 
-#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -29,14 +28,10 @@
 #include "cad/occt_face.h"
 #include "cad/tessellation.h"
 #include "common/logging.h"
+#include "common/stopwatch.h"
 
 namespace cadinspect {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // OpenCASCADE's data-exchange settings (Interface_Static) and default messenger are global:
 // one reader at a time.
@@ -156,7 +151,7 @@ Status BuildModel(const TopoDS_Shape& shape, const std::vector<FaceSource>& sour
     s->warnings.push_back("face " + std::to_string(id) + ": no triangles (not meshable)");
   if (progress.IsCancelled()) return Fail(s, Status::Cancelled(where + ": cancelled"));
 
-  const auto start = Clock::now();
+  const SteadyTime start = SteadyNow();
   std::vector<TopoDS_Face> occt_faces;
   for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next())
     occt_faces.push_back(TopoDS::Face(ex.Current()));
@@ -258,7 +253,7 @@ Status ReadOcctFile(const std::string& path, OcctFormat format, const CadReadOpt
   std::lock_guard<std::mutex> lock(OcctMutex());
   QuietMessenger quiet;
   try {
-    const auto start = Clock::now();
+    const SteadyTime start = SteadyNow();
     p.Update("reading " + std::string(kind), 0.0);
     // Whatever unit the file declares, coordinates come out in millimetres.
     Interface_Static::SetCVal("xstep.cascade.unit", "MM");

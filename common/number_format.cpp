@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <utility>
 
@@ -200,6 +201,16 @@ void AppendGeneral(std::string* out, double v, int precision) {
     end = r.ptr;
   }
   out->append(buffer, end);
+}
+
+std::string FormatSignedMm(double value_mm, int decimals) {
+  if (std::isnan(value_mm)) return "n/a";
+  // Avoid "-0.000" for values that round to zero.
+  const double scale = std::pow(10.0, decimals);
+  if (std::fabs(value_mm) * scale < 0.5) value_mm = 0.0;
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%+.*f", decimals, value_mm);
+  return buf;
 }
 
 }  // namespace cadinspect

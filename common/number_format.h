@@ -32,4 +32,9 @@ char* WriteFixedTrimmed(char* p, double v, int decimals);  // at p as WriteFixed
 // ~10^(precision - 28)).
 void AppendGeneral(std::string* out, double v, int precision);
 
+// A length for people (reports, the viewer, verdict reasons): "+0.123" / "-0.045" with the
+// given decimals, no unit; a value that rounds to zero is "+0.000", never "-0.000"; "n/a" for
+// NaN.
+std::string FormatSignedMm(double value_mm, int decimals = 3);
+
 }  // namespace cadinspect

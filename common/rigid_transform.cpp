@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
+
 namespace cadinspect {
 
 RigidTransform::RigidTransform(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation)
@@ -60,7 +62,7 @@ double RigidTransform::RotationAngleDeg() const {
   // atan2 form is accurate for small angles, unlike acos((trace - 1) / 2).
   const Eigen::Matrix3d& r = rotation_;
   const Eigen::Vector3d axis(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
-  return std::atan2(0.5 * axis.norm(), 0.5 * (r.trace() - 1.0)) * 180.0 / M_PI;
+  return DegFromRad(std::atan2(0.5 * axis.norm(), 0.5 * (r.trace() - 1.0)));
 }
 
 PoseError ComparePoses(const RigidTransform& a, const RigidTransform& b, const Eigen::Vector3d& at) {

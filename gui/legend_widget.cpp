@@ -3,6 +3,8 @@
 #include <QPainter>
 #include <cmath>
 
+#include "common/number_format.h"
+
 namespace cadinspect {
 
 LegendWidget::LegendWidget(QWidget* parent) : QWidget(parent) { setMinimumHeight(120); }

@@ -32,6 +32,7 @@
 #include <functional>
 
 #include "common/atomic_file.h"
+#include "common/number_format.h"
 #include "gui/face_history.h"
 #include "gui/legend_widget.h"
 #include "reports/histogram.h"

@@ -9,6 +9,8 @@
 #include <limits>
 #include <sstream>
 
+#include "common/number_format.h"
+
 namespace cadinspect {
 namespace {
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/units.h"
+
 namespace cadinspect {
 namespace {
 
@@ -100,7 +102,7 @@ AnyFit Fit(SurfaceType type, const std::vector<Eigen::Vector3d>& pts, const std:
 // Angle between two directions ignoring sign, degrees.
 double AxisAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const double c = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
-  return std::acos(c) * 180.0 / M_PI;
+  return DegFromRad(std::acos(c));
 }
 
 // Signed orthogonal distances of points to a nominal primitive (the fits' sign conventions;
@@ -378,7 +380,7 @@ FormFitResult FitForm(SurfaceType type, const std::vector<Eigen::Vector3d>& poin
         r.position_mm = DistanceToLine(r.point, nominal->origin, nominal_axis);
         const double h = (r.point - nominal->origin).dot(nominal_axis);
         r.nominal_radius_mm = nominal->radius_mm + h * std::tan(nominal->half_angle_rad);
-        r.half_angle_deviation_deg = (r.half_angle_rad - nominal->half_angle_rad) * 180.0 / M_PI;
+        r.half_angle_deviation_deg = DegFromRad(r.half_angle_rad - nominal->half_angle_rad);
         break;
       }
       default: break;

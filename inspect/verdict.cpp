@@ -4,16 +4,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include "common/number_format.h"
 #include "inspect/inspection_result.h"
 
 namespace cadinspect {
 namespace {
 
-std::string Mm(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%+.4f mm", v);
-  return buf;
-}
+std::string Mm(double v) { return FormatSignedMm(v, 4) + " mm"; }
 
 std::string Percent(double fraction) {
   char buf[32];

@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "common/number_format.h"
+
 namespace cadinspect {
 namespace {
 
@@ -194,16 +196,6 @@ std::pair<double, double> SuggestDisplayRange(double lower_mm, double upper_mm, 
     hi = std::ceil(hi / grid - 1e-6) * grid;
   }
   return {lo, hi};
-}
-
-std::string FormatSignedMm(double value_mm, int decimals) {
-  if (std::isnan(value_mm)) return "n/a";
-  // Avoid "-0.000" for values that round to zero.
-  const double scale = std::pow(10.0, decimals);
-  if (std::fabs(value_mm) * scale < 0.5) value_mm = 0.0;
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%+.*f", decimals, value_mm);
-  return buf;
 }
 
 }  // namespace cadinspect

@@ -96,7 +96,4 @@ class ColourScale {
 std::pair<double, double> SuggestDisplayRange(double lower_mm, double upper_mm,
                                               double observed_min_mm, double observed_max_mm);
 
-// Formats a deviation as "+0.123" / "-0.045" with the given decimals (no unit).
-std::string FormatSignedMm(double value_mm, int decimals = 3);
-
 }  // namespace cadinspect

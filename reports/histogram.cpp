@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/atomic_file.h"
+#include "common/number_format.h"
 
 namespace cadinspect {
 

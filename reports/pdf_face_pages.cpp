@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "common/units.h"
 #include "reports/pdf_report_layout.h"
 
 namespace cadinspect::pdf_layout {
@@ -81,7 +82,7 @@ void DrawFormFit(Context& ctx, double y, const FaceResult& face) {
     yr = KeyValue(ctx, col2, yr, kw, "Radius", radius);
   }
   if (std::isfinite(f.half_angle_rad))
-    yr = KeyValue(ctx, col2, yr, kw, "Half angle", Fixed(f.half_angle_rad * 180.0 / M_PI, 4) + "°" +
+    yr = KeyValue(ctx, col2, yr, kw, "Half angle", Fixed(DegFromRad(f.half_angle_rad), 4) + "°" +
                                                        (std::isfinite(f.half_angle_deviation_deg)
                                                             ? "  (" + Signed(f.half_angle_deviation_deg, 4) + "°)" : ""));
   if (f.has_nominal) {

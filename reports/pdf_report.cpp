@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/logging.h"
+#include "common/number_format.h"
 #include "common/version.h"
 #include "reports/pdf_report_layout.h"
 

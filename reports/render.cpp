@@ -9,6 +9,7 @@
 #include <png.h>
 
 #include "common/atomic_file.h"
+#include "common/number_format.h"
 
 namespace cadinspect {
 namespace {

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <map>
 
+#include "common/number_format.h"
+
 namespace cadinspect {
 namespace {
 

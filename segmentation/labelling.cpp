@@ -13,13 +13,13 @@
 #include "common/logging.h"
 #include "common/spatial_order.h"
 #include "common/stopwatch.h"
+#include "common/units.h"
 #include "segmentation/face_candidates.h"
 #include "segmentation/label_counts.h"
 
 namespace cadinspect {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 // The first candidate search reaches this many times (ambiguity margin + 4 sensor sigmas):
 // a face's own points (within 4 sigma of it, 99.99 %) are decided by it with room for their
 // rivals; points farther off (defects, outliers near the surface, edges where no face
@@ -231,7 +231,7 @@ class Labeller {
     Eigen::Vector3d n;
     double h;
     Orient(fit, p, origin, c, &n, &h);
-    const double angle = std::acos(std::clamp(n.dot(c.normal), -1.0, 1.0)) * kRadToDeg;
+    const double angle = DegFromRad(std::acos(std::clamp(n.dot(c.normal), -1.0, 1.0)));
     if (!(angle <= o_.max_angle_deg)) return false;
     if (!c.curvature_known) return true;
     const double z = o_.curvature_tolerance_sigmas;
@@ -257,7 +257,7 @@ class Labeller {
       double h;
       Orient(fit, p, origin, c, &n, &h);
       out->point_normal = n;
-      out->angle_deg = std::acos(std::clamp(n.dot(c.normal), -1.0, 1.0)) * kRadToDeg;
+      out->angle_deg = DegFromRad(std::acos(std::clamp(n.dot(c.normal), -1.0, 1.0)));
       if (fit.status == LocalFitStatus::kOk || fit.status == LocalFitStatus::kTooFewNeighbours) {
         out->point_gaussian_curvature = fit.gaussian_curvature;
         out->point_mean_curvature = h;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "common/number_format.h"
 #include "reports/colour_scale.h"
 #include "reports/result_files.h"
 #include "tests/reports/synthetic_result.h"

@@ -118,5 +118,11 @@ TEST(AppendGeneral, SameTextAsToChars) {
   EXPECT_EQ(General(1e-5, 9), "1e-05");
 }
 
+TEST(FormatSignedMm, SignAndNoNegativeZero) {
+  EXPECT_EQ(FormatSignedMm(0.1234), "+0.123");
+  EXPECT_EQ(FormatSignedMm(-0.0456), "-0.046");
+  EXPECT_EQ(FormatSignedMm(-0.0001), "+0.000");
+}
+
 }  // namespace
 }  // namespace cadinspect

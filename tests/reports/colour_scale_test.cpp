@@ -122,11 +122,5 @@ TEST(ColourScale, SuggestDisplayRangeCoversBandAndData) {
   EXPECT_NEAR(hi2, 0.3, 1e-9);
 }
 
-TEST(FormatSignedMm, SignAndNoNegativeZero) {
-  EXPECT_EQ(FormatSignedMm(0.1234), "+0.123");
-  EXPECT_EQ(FormatSignedMm(-0.0456), "-0.046");
-  EXPECT_EQ(FormatSignedMm(-0.0001), "+0.000");
-}
-
 }  // namespace
 }  // namespace cadinspect

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <regex>
 
+#include "common/number_format.h"
 #include "reports/colour_scale.h"
 #include "tests/reports/synthetic_result.h"
 #include "tests/testing/testing.h"

@@ -4,12 +4,12 @@
 // table and two clamps), labelled at the true pose with the default SegmentationOptions, and
 // compared with the simulator's per-point truth. The figures and the largest groups of
 // wrongly labelled points (true face -> outcome) are printed, so that a shortfall says where.
-#include <chrono>
 #include <cstdio>
 
 #include "acquisition/scan.h"
 #include "acquisition/simulator.h"
 #include "cad/cad_reader.h"
+#include "common/stopwatch.h"
 #include "segmentation/labelling.h"
 #include "tests/segmentation/labelling_figures.h"
 #include "tests/testing/testing.h"
@@ -17,18 +17,12 @@
 namespace cadinspect {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
 // Reads ../shared/<relative_path>, simulates its scan with sensor, labels it and checks the
 // issue's four figures.
 void CheckRealModel(const char* name, const char* relative_path, const SensorOptions& sensor) {
   const std::string path = testing::SharedPath(relative_path);
   if (path.empty()) GTEST_SKIP() << "../shared/realdata not present";
-  Clock::time_point t = Clock::now();
+  SteadyTime t = SteadyNow();
   CadModel model;
   CadReadSummary read;
   const Status st = ReadCadModel(path, CadReadOptions(), &model, &read);
@@ -36,9 +30,9 @@ void CheckRealModel(const char* name, const char* relative_path, const SensorOpt
   Status status;
   const auto projector = CadProjector::Build(model, ProjectionOptions(), &status);
   ASSERT_TRUE(projector) << status.ToString();
-  const double read_seconds = Seconds(t);
+  const double read_seconds = SecondsSince(t);
 
-  t = Clock::now();
+  t = SteadyNow();
   SimulationOptions sim;
   sim.sensor = sensor;
   sim.seed = 1;
@@ -51,16 +45,16 @@ void CheckRealModel(const char* name, const char* relative_path, const SensorOpt
   // The conditions: 30 % outliers, about 200 k points (test time).
   EXPECT_NEAR(truth.OutlierFraction(), 0.3, 0.01) << simulated.FullReport();
   EXPECT_GT(scan.size(), 150000u) << simulated.FullReport();
-  const double simulate_seconds = Seconds(t);
+  const double simulate_seconds = SecondsSince(t);
 
-  t = Clock::now();
+  t = SteadyNow();
   const SegmentationOptions options;
   const Scan in_cad = TransformScan(scan, truth.cad_from_scan);
   Labelling labelling;
   const SegmentationSummary summary = RunSegmentation(options, *projector, in_cad, &labelling);
   ASSERT_TRUE(summary.ok()) << summary.message;
   std::printf("%s\n", summary.BriefReport().c_str());
-  const double segment_seconds = Seconds(t);
+  const double segment_seconds = SecondsSince(t);
 
   // "Interior": farther than 3 neighbourhood radii from the face's boundary. The radius is
   // measured on this scan, not assumed from the scan plan: the median, over the true surface
