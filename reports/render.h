@@ -1,9 +1,10 @@
 #pragma once
 // Headless colour-map images: a small z-buffered orthographic rasteriser that draws the CAD
-// triangles shaded grey and the scan points coloured by deviation on top (paper §6, Fig. 6
-// and 8), a colour-bar legend with units, an axis triad, and "whiskers" (point → foot point
-// segments magnified by a stated factor, the paper's "Affic de Segments"). No display, no GPU:
-// OpenCV core/imgproc draws lines and text and encodes PNG, in render.cpp only.
+// triangles shaded grey and the scan points coloured by deviation on top ("Visual system for fast
+// and automated inspection of 3D parts" §6, Fig. 6 and 8; docs/references.md), a colour-bar legend
+// with units, an axis triad, and "whiskers" (point → foot point segments magnified by a stated
+// factor, the paper's "Affic de Segments"). No display, no GPU: OpenCV core/imgproc draws lines and
+// text and encodes PNG, in render.cpp only.
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -1,7 +1,8 @@
 #pragma once
-// Candidate faces of a scan point (paper §5.1): every face whose tessellation lies within the
-// search distance, each projected exactly onto its NURBS (cad/projection.h), with the outward
-// normal and the curvatures of the surface at the foot point.
+// Candidate faces of a scan point ("Visual system for fast and automated inspection of 3D parts"
+// §5.1, docs/references.md): every face whose tessellation lies within the search distance, each
+// projected exactly onto its NURBS (cad/projection.h), with the outward normal and the curvatures
+// of the surface at the foot point.
 
 #include <Eigen/Core>
 #include <limits>

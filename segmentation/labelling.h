@@ -1,7 +1,8 @@
 #pragma once
-// Segmentation (paper §5, Fig. 2): label every registered scan point with the CAD face it
-// belongs to, by distance to the exact NURBS faces and agreement of the normal, Gaussian and
-// mean curvature of a local second-order fit with those of the surface at the foot point.
+// Segmentation ("Visual system for fast and automated inspection of 3D parts" §5, Fig. 2,
+// docs/references.md; "the paper" below): label every registered scan point with the CAD face it
+// belongs to, by distance to the exact NURBS faces and agreement of the normal, Gaussian and mean
+// curvature of a local second-order fit with those of the surface at the foot point.
 
 #include <Eigen/Core>
 #include <limits>

@@ -1,8 +1,8 @@
 #pragma once
-// Local surface estimate at a scan point (paper §5.2, after Boulanger): the parametric
-// second-order polynomial eta(u, v) = sum a_ij u^i v^j (i + j <= 2) fitted by least squares to
-// the point's neighbourhood in a local frame, and the normal, Gaussian and mean curvature
-// derived from its derivatives.
+// Local surface estimate at a scan point ("Visual system for fast and automated inspection of 3D
+// parts" §5.2, after Boulanger; docs/references.md): the parametric second-order polynomial
+// eta(u, v) = sum a_ij u^i v^j (i + j <= 2) fitted by least squares to the point's neighbourhood
+// in a local frame, and the normal, Gaussian and mean curvature derived from its derivatives.
 
 #include <Eigen/Core>
 #include <limits>

@@ -67,7 +67,8 @@ void ExpectExactOnAnalyticFace(Face face, int cells, double margin_uv) {
     ASSERT_THAT(r.normal, EigenNear(normal, 1e-9));
     iterations += r.iterations;
   }
-  // Paper §5.1: "less than four to five iterations" from a tessellation seed.
+  // "Visual system for fast and automated inspection of 3D parts" §5.1: "less than four to five
+  // iterations" from a tessellation seed.
   EXPECT_LE(static_cast<double>(iterations) / n, 5.0) << ToString(f.type);
 }
 
