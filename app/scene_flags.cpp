@@ -5,7 +5,7 @@
 #include <sstream>
 #include <vector>
 
-#include "common/file_parse.h"
+#include "common/text_parse.h"
 #include "scene/scene_preprocessing.h"
 
 namespace cadinspect {

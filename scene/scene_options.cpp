@@ -4,7 +4,7 @@
 #include <functional>
 
 #include "acquisition/yaml_fields.h"
-#include "common/file_parse.h"
+#include "common/file_read.h"
 #include "scene/scene_preprocessing.h"
 
 namespace cadinspect {

@@ -23,10 +23,12 @@ const std::map<std::string, std::vector<std::string>>& DocumentedFlags() {
       {"deviation", {"--cad", "--scan", "--out", "--units", "--cad-units", "--chord-tolerance", "--max-distance"}},
       {"simulate",
        {"--cad", "--sensor", "--out", "--truth", "--defects", "--pose", "--seed", "--outlier-fraction",
-        "--chord-tolerance", "--float32", "--sensor-origins", "--verbose"}},
+        "--chord-tolerance", "--float32", "--sensor-origins", "--random-shift", "--random-tilt", "--verbose"}},
       {"register",
        {"--cad", "--scan", "--out", "--aligned", "--initial-pose", "--coarse", "--units", "--seed", "--trials",
-        "--sample-size", "--inlier-factor", "--tau", "--max-rms", "--no-exact", "--verbose"}},
+        "--sample-size", "--inlier-factor", "--tau", "--max-rms", "--no-exact", "--scene", "--setup", "--crop-box",
+        "--crop-sphere", "--crop-cylinder", "--crop-frame", "--support-plane", "--outliers", "--clusters", "--sigma",
+        "--verbose"}},
       {"segment",
        {"--cad", "--scan", "--out", "--pose", "--aligned", "--register", "--units", "--neighbours", "--radius",
         "--window", "--sigma", "--outlier-distance", "--max-angle", "--k-tol", "--h-tol", "--ambiguity",
@@ -43,7 +45,7 @@ const std::map<std::string, std::vector<std::string>>& DocumentedFlags() {
       {"spc", {"--db", "--characteristic", "--statistic", "--last", "--baseline", "--subgroup", "--trend", "--out"}},
       {"view",
        {"--result", "--cad", "--scan", "--tolerances", "--no-cad", "--mode", "--lower", "--upper", "--threshold",
-        "--segments", "--face", "--worst", "--hide-outliers", "--magnify", "--measure-frames", "--view",
+        "--segments", "--face", "--worst", "--hide-outliers", "--magnify", "--measure-frames", "--view", "--db",
         "--width", "--height", "--screenshot", "--screenshot-view"}},
   };
   return kFlags;
