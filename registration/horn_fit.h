@@ -1,5 +1,5 @@
 #pragma once
-// Closed-form rigid fits from point pairs: Horn's unit-quaternion solution (paper §4.2, step 3;
+// Closed-form rigid fits from point pairs: Horn's unit-quaternion solution ("Visual system for fast and automated inspection of 3D parts" §4.2, step 3;
 // Horn 1987, "Closed-form solution of absolute orientation using unit quaternions"), weighted.
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// Iterative closest point against a SurfaceModel (paper §4.2; Besl and McKay 1992), point-to-
+// Iterative closest point against a SurfaceModel ("Visual system for fast and automated inspection of 3D parts" §4.2; Besl and McKay, "A method for registration of 3-D shapes"), point-to-
 // point with Horn's quaternion fit or point-to-plane, with the paper's stopping rule.
 
 #include <Eigen/Core>

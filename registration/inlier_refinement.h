@@ -1,5 +1,5 @@
 #pragma once
-// Robust least-squares refinement after the LMedS stage (paper §4 step 3, as an M-estimator):
+// Robust least-squares refinement after the LMedS stage ("Visual system for fast and automated inspection of 3D parts" §4 step 3, as an M-estimator):
 // rounds of (the majority's scale s, Tukey weights within tukey_factor * s, one weighted
 // point-to-plane step), on the tessellation and then on the exact surface. Closest-point
 // passes are the expensive part, so between two passes the rounds run on the linearised

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "common/logging.h"
+#include "common/stopwatch.h"
 #include "registration/defect_hypotheses.h"
 #include "registration/icp.h"
 #include "registration/inlier_refinement.h"
@@ -21,10 +22,6 @@ namespace {
 constexpr double kMinThresholdMm = 1e-9;
 // Fewest pairs a rigid fit is attempted on: 6 degrees of freedom plus one.
 constexpr size_t kMinFitPairs = 7;
-
-double SecondsSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 // The points of the set within max_distance_mm of the surface at pose.
 std::vector<Eigen::Vector3d> Near(const SurfaceModel& surface, const std::vector<Eigen::Vector3d>& points,

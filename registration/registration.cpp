@@ -15,6 +15,7 @@
 
 #include "acquisition/scan.h"
 #include "common/logging.h"
+#include "common/stopwatch.h"
 #include "registration/coarse_alignment.h"
 #include "registration/lmeds_icp.h"
 #include "registration/point_to_plane.h"
@@ -44,10 +45,6 @@ std::string FaceList(const std::vector<FaceOffset>& faces) {
   std::string out;
   for (const FaceOffset& f : faces) out += (out.empty() ? " " : ", ") + std::to_string(f.face_id);
   return out.empty() ? " none" : out;
-}
-
-double SecondsSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 // The closest exact-surface point of every point within radius_mm at a.pose on a face the pose

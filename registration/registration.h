@@ -1,5 +1,5 @@
 #pragma once
-// Registration of a scan to its CAD model (paper §4): optional coarse alignment from any pose,
+// Registration of a scan to its CAD model ("Visual system for fast and automated inspection of 3D parts" §4): optional coarse alignment from any pose,
 // LMedS-ICP after Masuda and Yokoya, least-squares ICP on the inliers (point-to-point, then
 // point-to-plane on the exact surface), pose covariance and reliability flags.
 
@@ -63,16 +63,16 @@ struct RegistrationReliabilityOptions {
   bool Check(std::string* error) const;
 };
 
-// Each stage's own options, in the order the stages run (paper §4).
+// Each stage's own options, in the order the stages run (the inspection paper §4).
 struct RegistrationOptions {
-  // --- LMedS stage (paper §4.1) ---
+  // --- LMedS stage (the inspection paper §4.1) ---
   // N_S, N_T, the subsample ICP, the score quantile and the inlier factor on its scale s.
   LmedsOptions lmeds;
   // Points of the fixed random subset on which every candidate's median squared distance is
   // evaluated (0: the whole scan). 20 000 points give the median distance to about 1 % (1 sigma).
   int score_subset_size = 20000;
 
-  // --- least squares on the inliers (paper §4 step 3) ---
+  // --- least squares on the inliers (the inspection paper §4 step 3) ---
   // Point-to-point (Horn) ICP on the scoring set's inliers of the LMedS pose (distance <=
   // lmeds.inlier_factor * s).
   IcpOptions inlier_icp;

@@ -10,7 +10,7 @@
 #include "common/logging.h"
 #include "registration/outside_surface.h"
 #include "registration/visible_coverage.h"
-#include "scene/point_index.h"
+#include "common/knn_index.h"
 
 namespace cadinspect {
 namespace {
@@ -92,7 +92,7 @@ void GateOnVisibleCoverage(const SceneRegistrationOptions& o, const MeshIndex& i
   eye /= static_cast<double>(std::max<size_t>(1, data.viewpoints.size()));
   if (!pool.empty()) {
     const OrientedPoints samples = SampleOutsideSurface(index, voxel, o.seed);
-    const PointIndex pool_index(pool);
+    const KnnIndex pool_index(pool);
     const VisibleCoverage c =
         MeasureVisibleCoverage(samples, index, pose, eye, pool, pool_index, 1.5 * out->scene.noise.spacing_mm, across);
     out->visible_coverage = c.fraction();

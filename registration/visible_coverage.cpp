@@ -7,13 +7,13 @@
 #include <numbers>
 
 #include "cad/closest_point.h"
-#include "scene/point_index.h"
+#include "common/knn_index.h"
 
 namespace cadinspect {
 
 VisibleCoverage MeasureVisibleCoverage(const OrientedPoints& samples, const MeshIndex& cad,
                                        const RigidTransform& cad_from_scan, const Eigen::Vector3d& eye_in_scan,
-                                       const std::vector<Eigen::Vector3d>& scan_points, const PointIndex& scan_index,
+                                       const std::vector<Eigen::Vector3d>& scan_points, const KnnIndex& scan_index,
                                        double lateral_mm, double normal_mm, double max_incidence_deg) {
   const Eigen::Vector3d eye = cad_from_scan * eye_in_scan;
   const RigidTransform scan_from_cad = cad_from_scan.Inverse();

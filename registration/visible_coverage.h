@@ -14,7 +14,7 @@
 
 namespace cadinspect {
 
-class PointIndex;
+class KnnIndex;
 class MeshIndex;
 
 struct VisibleCoverage {
@@ -31,7 +31,7 @@ struct VisibleCoverage {
 // normal do not count (a sensor returns nothing there).
 VisibleCoverage MeasureVisibleCoverage(const OrientedPoints& samples, const MeshIndex& cad,
                                        const RigidTransform& cad_from_scan, const Eigen::Vector3d& eye_in_scan,
-                                       const std::vector<Eigen::Vector3d>& scan_points, const PointIndex& scan_index,
+                                       const std::vector<Eigen::Vector3d>& scan_points, const KnnIndex& scan_index,
                                        double lateral_mm, double normal_mm, double max_incidence_deg = 75.0);
 
 }  // namespace cadinspect

@@ -4,11 +4,10 @@ cadinspect_add_library(NAME scene
     euclidean_clusters.cpp
     noise_estimate.cpp
     outlier_filter.cpp
-    point_index.cpp
     scene_options.cpp
     scene_preprocessing.cpp
     scene_reason.cpp
     support_plane.cpp
     voxel_grid.cpp
   PUBLIC_DEPS cadinspect::common cadinspect::acquisition
-  PRIVATE_DEPS nanoflann::nanoflann yaml-cpp TBB::tbb)
+  PRIVATE_DEPS yaml-cpp TBB::tbb)

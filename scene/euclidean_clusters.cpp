@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "scene/point_index.h"
+#include "common/knn_index.h"
 
 namespace cadinspect {
 
@@ -32,7 +32,7 @@ std::vector<SceneCluster> FindClusters(const ClusterOptions& o, const VoxelCloud
   }
   std::vector<SceneCluster> clusters;
   if (live.empty()) return clusters;
-  const PointIndex knn(pts);
+  const KnnIndex knn(pts);
   const double tolerance = o.tolerance_voxels * cloud.voxel_mm;
   std::vector<int> label(pts.size(), -1);
   std::vector<uint32_t> near, stack;

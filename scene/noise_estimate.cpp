@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "common/rng.h"
-#include "scene/point_index.h"
+#include "common/knn_index.h"
 
 namespace cadinspect {
 namespace {
@@ -104,7 +104,7 @@ NoiseEstimate EstimateScanNoise(const NoiseEstimateOptions& options, const std::
   std::vector<Eigen::Vector3d> subset(m);
   for (size_t i = 0; i < m; ++i) subset[i] = points[finite[i]];
   const double density_fraction = static_cast<double>(m) / static_cast<double>(finite.size());
-  const PointIndex index(subset);
+  const KnnIndex index(subset);
   const size_t s = std::min(m, static_cast<size_t>(options.sample_size));
   // Neighbourhoods several noise sigmas wide: with noise near the point spacing a small one
   // is a slab thicker than it is wide, its principal axes meaningless; k grows fourfold until

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "scene/point_index.h"
+#include "common/knn_index.h"
 
 namespace cadinspect {
 namespace {
@@ -61,7 +61,7 @@ size_t MarkStatisticalOutliers(const StatisticalOutlierOptions& o, const std::ve
   Gather(points, active, &pts, &index);
   const size_t k = static_cast<size_t>(o.neighbours) + 1;  // the point itself comes first
   if (pts.size() <= k) return 0;
-  const PointIndex knn(pts);
+  const KnnIndex knn(pts);
   std::vector<double> mean(pts.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, pts.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<uint32_t> idx;
@@ -93,7 +93,7 @@ size_t MarkRadiusOutliers(const RadiusOutlierOptions& o, double spacing_mm, cons
   std::vector<size_t> index;
   Gather(points, active, &pts, &index);
   if (pts.empty() || !(spacing_mm > 0.0)) return 0;
-  const PointIndex knn(pts);
+  const KnnIndex knn(pts);
   const double radius = o.radius_spacings * spacing_mm;
   const size_t want = static_cast<size_t>(o.min_neighbours) + 1;
   std::vector<uint8_t> out(pts.size(), 0);

@@ -9,14 +9,13 @@
 
 #include "acquisition/scan.h"
 #include "common/logging.h"
+#include "common/stopwatch.h"
 
 namespace cadinspect {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using T = ScenePreprocessingSummary::Termination;
-
-double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string Fmt(double v) {
   std::ostringstream s;

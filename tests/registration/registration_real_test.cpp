@@ -1,5 +1,5 @@
 // RunRegistration through MeshIndex + CadProjector on the simulator's scan of the demo part
-// and on a real model from ../shared/realdata (issue 5 accuracy: start within 10 deg / 5 mm,
+// and on a real model from ../shared/realdata (the accuracy goal: start within 10 deg / 5 mm,
 // 30 % outliers, <= 0.0005 deg and <= 0.0005 mm at the part's centre).
 #include <algorithm>
 #include <cmath>
