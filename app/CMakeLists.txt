@@ -21,6 +21,8 @@ cadinspect_add_library(NAME app
 
 add_executable(cadinspect main.cpp)
 target_link_libraries(cadinspect PRIVATE cadinspect::app)
+# IGES/STEP files are read in the child process cadinspect-read-cad (cad/CMakeLists.txt).
+add_dependencies(cadinspect cadinspect-read-cad)
 
 # The viewer is its own executable, built only when gui/ was (Qt 5 and VTK 9 found);
 # `cadinspect view` starts it (view_command.cpp).

@@ -1,7 +1,9 @@
 cadinspect_add_library(NAME cad
   SOURCES
     analytic_faces.cpp
+    cad_file_check.cpp
     cad_model.cpp
+    cad_read_child.cpp
     cad_reader.cpp
     closest_point.cpp
     mesh_faces.cpp
@@ -24,3 +26,10 @@ cadinspect_add_library(NAME cad
     primitive_fit.cpp
   PUBLIC_DEPS cadinspect::common
   PRIVATE_DEPS cadinspect_occt embree TBB::tbb)
+
+# The child process every IGES/STEP read runs in (cad_read_child.h), so that a crash or a hang
+# of OpenCASCADE stays out of the reading program. It is looked for next to the running
+# executable, so it is built where cadinspect and cadinspect-view are.
+add_executable(cadinspect-read-cad read_cad_main.cpp)
+target_link_libraries(cadinspect-read-cad PRIVATE cadinspect::cad)
+set_target_properties(cadinspect-read-cad PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/app)

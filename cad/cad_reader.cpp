@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "cad/cad_file_check.h"
+#include "cad/cad_read_child.h"
 #include "cad/mesh_faces.h"
 #include "cad/mesh_io.h"
 #include "cad/model_cache.h"
@@ -15,8 +17,21 @@
 
 namespace cadinspect {
 
+bool CadReadIsolationOptions::Check(std::string* error) const {
+  std::ostringstream m;
+  if (!(base_seconds >= 0.0 && std::isfinite(base_seconds))) {
+    m << "CadReadIsolationOptions::base_seconds = " << base_seconds << ", must be finite and >= 0";
+  } else if (!(seconds_per_mb >= 0.0 && std::isfinite(seconds_per_mb))) {
+    m << "CadReadIsolationOptions::seconds_per_mb = " << seconds_per_mb << ", must be finite and >= 0";
+  }
+  if (m.str().empty()) return true;
+  if (error) *error = m.str();
+  return false;
+}
+
 bool CadReadOptions::Check(std::string* error) const {
   std::ostringstream m;
+  if (!isolation.Check(error)) return false;
   if (!std::isfinite(chord_tolerance_mm)) {
     m << "CadReadOptions::chord_tolerance_mm = " << chord_tolerance_mm << ", must be finite";
   } else if (!(angular_tolerance_deg > 0.0 && angular_tolerance_deg <= 90.0)) {
@@ -153,6 +168,30 @@ Status ReadMeshModel(const std::string& path, const CadReadOptions& options, Cad
   return Status::Ok();
 }
 
+// IGES/STEP: the structure checks of cad/cad_file_check.h, then the read options.isolation
+// asks for; the checks' warnings come first in the summary.
+Status ReadOcctModel(const std::string& path, OcctFormat format, const CadReadOptions& options, CadModel* model,
+                     CadReadSummary* s, Progress* progress) {
+  std::vector<std::string> warnings;
+  {
+    MappedFile file;
+    Status status = MapFile(path, &file);
+    if (status.ok()) {
+      status = format == OcctFormat::kIges ? CheckIgesStructure(path, file.view(), &warnings)
+                                           : CheckStepStructure(path, file.view(), &warnings);
+    }
+    if (!status.ok()) {
+      s->format = format == OcctFormat::kIges ? "iges" : "step";
+      s->termination = CadReadTermination::kFailed;
+      s->message = status.message();
+      return status;
+    }
+  }
+  const Status status = ReadOcctFileIsolated(path, format, options, model, s, progress);
+  s->warnings.insert(s->warnings.begin(), warnings.begin(), warnings.end());
+  return status;
+}
+
 }  // namespace
 
 Status ReadCadModel(const std::string& path, const CadReadOptions& options, CadModel* model,
@@ -181,8 +220,8 @@ Status ReadCadModel(const std::string& path, const CadReadOptions& options, CadM
   }
   Status status;
   switch (DetectKind(path)) {
-    case Kind::kIges: status = ReadOcctFile(path, OcctFormat::kIges, options, model, &s, progress); break;
-    case Kind::kStep: status = ReadOcctFile(path, OcctFormat::kStep, options, model, &s, progress); break;
+    case Kind::kIges: status = ReadOcctModel(path, OcctFormat::kIges, options, model, &s, progress); break;
+    case Kind::kStep: status = ReadOcctModel(path, OcctFormat::kStep, options, model, &s, progress); break;
     case Kind::kMesh: status = ReadMeshModel(path, options, model, &s); break;
     case Kind::kUnknown:
       s.termination = CadReadTermination::kFailed;

@@ -12,6 +12,23 @@
 
 namespace cadinspect {
 
+// How IGES/STEP files are read (cad/cad_read_child.h): in a child process by default, so that a
+// crash or a hang inside OpenCASCADE on a malformed file ends in a refusal naming the file.
+struct CadReadIsolationOptions {
+  // true: read in a child process (the executable cadinspect-read-cad); false: in this process,
+  // with OpenCASCADE's signal handlers installed while it reads (an access violation on the
+  // reading thread becomes an error; a crash on another thread or a hang is not caught).
+  bool child_process = true;
+  // Time limit of the child, seconds: base_seconds + seconds_per_mb * (file size in MiB); the
+  // environment variable CADINSPECT_CAD_TIME_LIMIT=SECONDS replaces it (0: no limit). >= 0.
+  double base_seconds = 60.0;
+  double seconds_per_mb = 30.0;
+  // The child executable; "": $CADINSPECT_CAD_READER, else cadinspect-read-cad next to the
+  // running executable. When it does not exist the file is read in this process (a warning).
+  std::string helper_path;
+  bool Check(std::string* error) const;
+};
+
 struct CadReadOptions {
   // Tessellation chord deviation, mm; <= 0 means max(0.005 mm, 1e-4 of the bounding-box
   // diagonal) (the rule of cad/tessellation.h, EffectiveChordTolerance).
@@ -27,6 +44,8 @@ struct CadReadOptions {
   // options is loaded from there. "" (the default): read the file every time. The commands
   // use DefaultCadCacheDirectory().
   std::string cache_dir;
+  // IGES/STEP: child process and its time limit.
+  CadReadIsolationOptions isolation;
   bool Check(std::string* error) const;
 };
 
@@ -61,8 +80,10 @@ struct CadReadSummary {
   std::string FullReport() const;
 };
 
-// Dispatches on content/extension (.igs/.iges, .stp/.step, .stl/.ply/.obj). Exit-code class
-// kInvalidInput (3) when nothing usable remains; OpenCASCADE exceptions never escape.
+// Dispatches on content/extension (.igs/.iges, .stp/.step, .stl/.ply/.obj). IGES/STEP files
+// are first checked for truncation (cad/cad_file_check.h), then read as options.isolation
+// says. Exit-code class kInvalidInput (3) when nothing usable remains, when the reader crashed
+// or ran out of time; OpenCASCADE exceptions never escape.
 Status ReadCadModel(const std::string& path, const CadReadOptions& options, CadModel* model,
                     CadReadSummary* summary, Progress* progress = nullptr);
 

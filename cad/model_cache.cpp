@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/atomic_file.h"
+#include "common/byte_codec.h"
 #include "common/file_read.h"
 #include "common/logging.h"
 
@@ -52,79 +53,7 @@ uint64_t HashValue(const T& value, uint64_t seed) {
 
 uint64_t HashText(const std::string& text, uint64_t seed) { return Hash(text.data(), text.size(), seed); }
 
-// Bytes copied as they are: trivially copyable values and Eigen's fixed-size vectors (plain
-// arrays of their scalar, though Eigen declares copy constructors).
-template <typename T>
-constexpr bool kPlain = std::is_trivially_copyable_v<T>;
-template <typename S, int R>
-constexpr bool kPlain<Eigen::Matrix<S, R, 1>> = sizeof(Eigen::Matrix<S, R, 1>) == R * sizeof(S);
-
-class Writer {
- public:
-  template <typename T>
-  void Put(const T& value) {
-    static_assert(kPlain<T>);
-    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
-  }
-  void PutText(const std::string& text) {
-    Put<uint64_t>(text.size());
-    bytes_.append(text);
-  }
-  template <typename T>
-  void PutArray(const std::vector<T>& values) {
-    static_assert(kPlain<T>);
-    Put<uint64_t>(values.size());
-    bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-  }
-  const std::string& bytes() const { return bytes_; }
-
- private:
-  std::string bytes_;
-};
-
-// Reads what Writer wrote; every read is bounds-checked, ok() turns false at the first short one.
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  template <typename T>
-  T Get() {
-    static_assert(kPlain<T>);
-    T value{};
-    if (!Take(sizeof(T))) return value;
-    std::memcpy(&value, bytes_.data() + pos_ - sizeof(T), sizeof(T));
-    return value;
-  }
-  std::string GetText() {
-    const auto n = Get<uint64_t>();
-    if (!Take(n)) return {};
-    return std::string(bytes_.substr(pos_ - n, n));
-  }
-  template <typename T>
-  std::vector<T> GetArray() {
-    const auto n = Get<uint64_t>();
-    if (!ok_ || n > (bytes_.size() - pos_) / sizeof(T) || !Take(n * sizeof(T))) {
-      ok_ = false;
-      return {};
-    }
-    std::vector<T> values(n);
-    std::memcpy(static_cast<void*>(values.data()), bytes_.data() + pos_ - n * sizeof(T), n * sizeof(T));
-    return values;
-  }
-  bool ok() const { return ok_; }
-  bool at_end() const { return pos_ == bytes_.size(); }
-
- private:
-  bool Take(size_t n) {
-    if (!ok_ || n > bytes_.size() - pos_) return ok_ = false;
-    pos_ += n;
-    return true;
-  }
-  std::string_view bytes_;
-  size_t pos_ = 0;
-  bool ok_ = true;
-};
-
-void PutFace(const Face& f, Writer* w) {
+void PutFace(const Face& f, ByteWriter* w) {
   w->Put(f.id);
   w->Put(f.source_id);
   w->PutText(f.name);
@@ -159,7 +88,7 @@ void PutFace(const Face& f, Writer* w) {
   }
 }
 
-bool GetFace(Reader* r, Face* f) {
+bool GetFace(ByteReader* r, Face* f) {
   f->id = r->Get<int>();
   f->source_id = r->Get<int>();
   f->name = r->GetText();
@@ -263,66 +192,8 @@ bool CadCacheKey(const std::string& path, const CadReadOptions& options, uint64_
   return true;
 }
 
-bool LoadCachedCadModel(const std::string& dir, uint64_t key, CadModel* model, CadReadSummary* summary,
-                        std::string* why) {
-  const std::string path = EntryPath(dir, key);
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return false;
-  auto fail = [&](const std::string& reason) {
-    if (why) *why = path + ": " + reason;
-    return false;
-  };
-  std::string bytes;
-  if (!ReadFileBytes(path, &bytes).ok()) return fail("cannot be read");
-  constexpr size_t kHeader = sizeof(kMagic) + sizeof(uint32_t) + 3 * sizeof(uint64_t);
-  if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
-    return fail("not a cadinspect model cache entry");
-  Reader header(std::string_view(bytes).substr(sizeof(kMagic), kHeader - sizeof(kMagic)));
-  const auto version = header.Get<uint32_t>();
-  const auto stored_key = header.Get<uint64_t>();
-  const auto size = header.Get<uint64_t>();
-  const auto checksum = header.Get<uint64_t>();
-  const std::string_view payload = std::string_view(bytes).substr(kHeader);
-  if (version != kFormatVersion || stored_key != key) return fail("made by another format or for another key");
-  if (payload.size() != size || Hash(payload.data(), payload.size(), key) != checksum)
-    return fail("truncated or corrupt");
-
-  Reader r(payload);
-  CadModel m;
-  CadReadSummary s;
-  const auto termination = r.Get<int32_t>();
-  s.termination = termination == static_cast<int32_t>(CadReadTermination::kPartial) ? CadReadTermination::kPartial
-                                                                                     : CadReadTermination::kSuccess;
-  s.message = r.GetText();
-  s.format = r.GetText();
-  s.num_faces = r.Get<int>();
-  s.unsupported_faces = r.Get<int>();
-  s.opencascade_faces = r.Get<int>();
-  s.chord_tolerance_mm = r.Get<double>();
-  s.num_triangles = r.Get<uint64_t>();
-  const auto warnings = r.Get<uint64_t>();
-  for (uint64_t k = 0; k < warnings && r.ok(); ++k) s.warnings.push_back(r.GetText());
-  m.format = r.GetText();
-  m.chord_tolerance_mm = r.Get<double>();
-  const auto faces = r.Get<uint64_t>();
-  if (!r.ok() || faces > payload.size()) return fail("corrupt face list");
-  m.faces.resize(faces);
-  for (Face& f : m.faces)
-    if (!GetFace(&r, &f)) return fail("corrupt face");
-  m.mesh.vertices = r.GetArray<Eigen::Vector3d>();
-  m.mesh.triangles = r.GetArray<Eigen::Vector3i>();
-  m.mesh.triangle_face_id = r.GetArray<int>();
-  m.mesh.vertex_uv = r.GetArray<Eigen::Vector2d>();
-  if (!r.ok() || !r.at_end() || static_cast<int>(m.faces.size()) != s.num_faces) return fail("corrupt mesh");
-  *model = std::move(m);
-  *summary = std::move(s);
-  fs::last_write_time(path, fs::file_time_type::clock::now(), ec);  // most recently used
-  return true;
-}
-
-Status SaveCachedCadModel(const std::string& dir, uint64_t key, const CadModel& model,
-                          const CadReadSummary& summary) {
-  Writer w;
+std::string EncodeCadModel(const CadModel& model, const CadReadSummary& summary) {
+  ByteWriter w;
   w.Put<int32_t>(static_cast<int32_t>(summary.termination));
   w.PutText(summary.message);
   w.PutText(summary.format);
@@ -341,12 +212,102 @@ Status SaveCachedCadModel(const std::string& dir, uint64_t key, const CadModel& 
   w.PutArray(model.mesh.triangles);
   w.PutArray(model.mesh.triangle_face_id);
   w.PutArray(model.mesh.vertex_uv);
+  return std::move(w.mutable_bytes());
+}
 
-  Writer header;
+bool DecodeCadModel(std::string_view bytes, CadModel* model, CadReadSummary* summary, std::string* why) {
+  auto fail = [&](const char* reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  ByteReader r(bytes);
+  CadModel m;
+  CadReadSummary s;
+  const auto termination = r.Get<int32_t>();
+  if (termination != static_cast<int32_t>(CadReadTermination::kSuccess) &&
+      termination != static_cast<int32_t>(CadReadTermination::kPartial))
+    return fail("not a usable model");
+  s.termination = static_cast<CadReadTermination>(termination);
+  s.message = r.GetText();
+  s.format = r.GetText();
+  s.num_faces = r.Get<int>();
+  s.unsupported_faces = r.Get<int>();
+  s.opencascade_faces = r.Get<int>();
+  s.chord_tolerance_mm = r.Get<double>();
+  s.num_triangles = r.Get<uint64_t>();
+  const auto warnings = r.Get<uint64_t>();
+  for (uint64_t k = 0; k < warnings && r.ok(); ++k) s.warnings.push_back(r.GetText());
+  m.format = r.GetText();
+  m.chord_tolerance_mm = r.Get<double>();
+  const auto faces = r.Get<uint64_t>();
+  if (!r.ok() || faces > bytes.size()) return fail("corrupt face list");
+  m.faces.resize(faces);
+  for (Face& f : m.faces)
+    if (!GetFace(&r, &f)) return fail("corrupt face");
+  m.mesh.vertices = r.GetArray<Eigen::Vector3d>();
+  m.mesh.triangles = r.GetArray<Eigen::Vector3i>();
+  m.mesh.triangle_face_id = r.GetArray<int>();
+  m.mesh.vertex_uv = r.GetArray<Eigen::Vector2d>();
+  if (!r.ok() || !r.at_end() || static_cast<int>(m.faces.size()) != s.num_faces) return fail("corrupt mesh");
+  // Every index in range: a model from a damaged entry or child must not send a caller out of bounds.
+  const Mesh& mesh = m.mesh;
+  const int num_vertices = static_cast<int>(mesh.vertices.size());
+  if ((!mesh.triangle_face_id.empty() && mesh.triangle_face_id.size() != mesh.triangles.size()) ||
+      (!mesh.vertex_uv.empty() && mesh.vertex_uv.size() != mesh.vertices.size()) || mesh.vertices.size() > INT32_MAX) {
+    return fail("corrupt mesh arrays");
+  }
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    const int face = mesh.triangle_face_id.empty() ? 0 : mesh.triangle_face_id[t];
+    if (tri.minCoeff() < 0 || tri.maxCoeff() >= num_vertices || face < 0 || face > s.num_faces) {
+      return fail("corrupt mesh indices");
+    }
+  }
+  for (size_t k = 0; k < m.faces.size(); ++k) {
+    if (m.faces[k].id != static_cast<int>(k) + 1) return fail("corrupt face ids");
+  }
+  *model = std::move(m);
+  *summary = std::move(s);
+  return true;
+}
+
+bool LoadCachedCadModel(const std::string& dir, uint64_t key, CadModel* model, CadReadSummary* summary,
+                        std::string* why) {
+  const std::string path = EntryPath(dir, key);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  auto fail = [&](const std::string& reason) {
+    if (why) *why = path + ": " + reason;
+    return false;
+  };
+  std::string bytes;
+  if (!ReadFileBytes(path, &bytes).ok()) return fail("cannot be read");
+  constexpr size_t kHeader = sizeof(kMagic) + sizeof(uint32_t) + 3 * sizeof(uint64_t);
+  if (bytes.size() < kHeader || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
+    return fail("not a cadinspect model cache entry");
+  ByteReader header(std::string_view(bytes).substr(sizeof(kMagic), kHeader - sizeof(kMagic)));
+  const auto version = header.Get<uint32_t>();
+  const auto stored_key = header.Get<uint64_t>();
+  const auto size = header.Get<uint64_t>();
+  const auto checksum = header.Get<uint64_t>();
+  const std::string_view payload = std::string_view(bytes).substr(kHeader);
+  if (version != kFormatVersion || stored_key != key) return fail("made by another format or for another key");
+  if (payload.size() != size || Hash(payload.data(), payload.size(), key) != checksum)
+    return fail("truncated or corrupt");
+  std::string reason;
+  if (!DecodeCadModel(payload, model, summary, &reason)) return fail(reason);
+  fs::last_write_time(path, fs::file_time_type::clock::now(), ec);  // most recently used
+  return true;
+}
+
+Status SaveCachedCadModel(const std::string& dir, uint64_t key, const CadModel& model,
+                          const CadReadSummary& summary) {
+  const std::string payload = EncodeCadModel(model, summary);
+  ByteWriter header;
   header.Put(kFormatVersion);
   header.Put(key);
-  header.Put<uint64_t>(w.bytes().size());
-  header.Put(Hash(w.bytes().data(), w.bytes().size(), key));
+  header.Put<uint64_t>(payload.size());
+  header.Put(Hash(payload.data(), payload.size(), key));
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return Status::InvalidInput(dir + ": cannot create the model cache directory: " + ec.message());
@@ -354,7 +315,7 @@ Status SaveCachedCadModel(const std::string& dir, uint64_t key, const CadModel& 
   AtomicFile file(path, /*binary=*/true);
   if (!file.is_open()) return Status::InvalidInput(path + ": cannot create the model cache entry");
   file.stream().write(kMagic, sizeof(kMagic));
-  file.stream() << header.bytes() << w.bytes();
+  file.stream() << header.bytes() << payload;
   if (Status s = file.Commit(); !s.ok()) return s;
   Prune(dir);
   return Status::Ok();

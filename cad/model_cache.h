@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "cad/cad_model.h"
 #include "cad/cad_reader.h"
@@ -37,6 +38,14 @@ bool CadCacheKey(const std::string& path, const CadReadOptions& options, uint64_
 // miss, with *why saying why when an entry exists but cannot be used.
 bool LoadCachedCadModel(const std::string& dir, uint64_t key, CadModel* model,
                         CadReadSummary* summary, std::string* why = nullptr);
+
+// The model and its summary as bytes (an entry's payload; also what the CAD reader's child
+// process sends back, cad/cad_read_child.h) and back. Only usable models (summary termination
+// kSuccess or kPartial) decode; a truncated or corrupt payload is false with *why saying so.
+// Timings and from_cache are not stored.
+std::string EncodeCadModel(const CadModel& model, const CadReadSummary& summary);
+bool DecodeCadModel(std::string_view bytes, CadModel* model, CadReadSummary* summary,
+                    std::string* why = nullptr);
 
 // Writes the entry of key atomically (creating dir), then drops the least recently used
 // entries beyond kMaxCachedModels.

@@ -9,6 +9,7 @@
 #include <Message_Messenger.hxx>
 #include <Message_Printer.hxx>
 #include <STEPControl_Reader.hxx>
+#include <Standard_ErrorHandler.hxx>
 #include <Standard_Failure.hxx>
 #include <StepData_StepModel.hxx>
 #include <StepRepr_RepresentationItem.hxx>
@@ -163,6 +164,7 @@ Status BuildModel(const TopoDS_Shape& shape, const std::vector<FaceSource>& sour
   const double trim_chord_mm = tess.chord_tolerance_mm / 4.0;
   progress.Update("faces", 0.0);
   tbb::parallel_for(size_t{0}, occt_faces.size(), [&](size_t k) {
+    OCC_CATCH_SIGNALS  // an access violation on this worker becomes a Standard_Failure for the caller
     if (progress.IsCancelled()) return;
     Face& face = model->faces[k];
     face.id = static_cast<int>(k) + 1;
@@ -225,6 +227,7 @@ Status CadModelFromShape(const TopoDS_Shape& shape, const CadReadOptions& option
   model->faces.clear();
   model->mesh = Mesh{};
   try {
+    OCC_CATCH_SIGNALS
     return BuildModel(shape, {}, options, model, &s, progress ? *progress : NullProgress());
   } catch (const Standard_Failure& e) {
     return Fail(&s, Status::InvalidInput(std::string("OpenCASCADE failed: ") + e.GetMessageString()));
@@ -253,6 +256,9 @@ Status ReadOcctFile(const std::string& path, OcctFormat format, const CadReadOpt
   std::lock_guard<std::mutex> lock(OcctMutex());
   QuietMessenger quiet;
   try {
+    // With OpenCASCADE's signal handlers installed (cad/cad_read_child.h), an access violation
+    // while reading jumps here and is rethrown as a Standard_Failure.
+    OCC_CATCH_SIGNALS
     const SteadyTime start = SteadyNow();
     p.Update("reading " + std::string(kind), 0.0);
     // Whatever unit the file declares, coordinates come out in millimetres.

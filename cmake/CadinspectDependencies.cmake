@@ -29,6 +29,9 @@ set(CADINSPECT_OCCT_LIBS TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo
 add_library(cadinspect_occt INTERFACE)
 target_link_libraries(cadinspect_occt INTERFACE ${CADINSPECT_OCCT_LIBS})
 target_include_directories(cadinspect_occt INTERFACE ${OpenCASCADE_INCLUDE_DIR})
+# Debian builds OpenCASCADE with it: OCC_CATCH_SIGNALS then turns a signal caught by its
+# handlers (OSD::SetSignal) into a C++ exception at the nearest such block.
+target_compile_definitions(cadinspect_occt INTERFACE OCC_CONVERT_SIGNALS)
 
 if(CADINSPECT_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -24,14 +24,19 @@ endfunction()
 
 # cadinspect_add_test(module file SOURCES ... [DEPS ...] [LABELS ...])
 # Declares test executable <module>_<file> and CTest test "<module>/<file>". Tests read CAD
-# files afresh (CADINSPECT_CACHE_DIR=off) unless they name a model cache themselves.
+# files afresh (CADINSPECT_CACHE_DIR=off) unless they name a model cache themselves, IGES/STEP
+# files in the child process cadinspect-read-cad (CADINSPECT_CAD_READER).
 function(cadinspect_add_test module file)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   set(target ${module}_${file})
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE cadinspect::testing ${ARG_DEPS})
+  add_dependencies(${target} cadinspect-read-cad)
   add_test(NAME ${module}/${file} COMMAND ${target})
-  set_tests_properties(${module}/${file} PROPERTIES
-    ENVIRONMENT "CADINSPECT_FIXTURE_DIR=${CADINSPECT_FIXTURE_DIR};CADINSPECT_SHARED_DIR=${CADINSPECT_SHARED_DIR};CADINSPECT_BIN=$<TARGET_FILE:cadinspect>;CADINSPECT_CACHE_DIR=off"
-    LABELS "${module};${ARG_LABELS}")
+  set(env "CADINSPECT_FIXTURE_DIR=${CADINSPECT_FIXTURE_DIR}" "CADINSPECT_SHARED_DIR=${CADINSPECT_SHARED_DIR}"
+      "CADINSPECT_CAD_READER=$<TARGET_FILE:cadinspect-read-cad>" "CADINSPECT_CACHE_DIR=off")
+  if(TARGET cadinspect)  # not in the sanitizer build (fuzz/), which has no app/
+    list(APPEND env "CADINSPECT_BIN=$<TARGET_FILE:cadinspect>")
+  endif()
+  set_tests_properties(${module}/${file} PROPERTIES ENVIRONMENT "${env}" LABELS "${module};${ARG_LABELS}")
 endfunction()

@@ -22,3 +22,7 @@ cadinspect_add_test(cad occt_uv_map_test SOURCES occt_uv_map_test.cpp DEPS cadin
 cadinspect_add_test(cad occt_face_test SOURCES occt_face_test.cpp DEPS cadinspect::cad cadinspect_occt)
 cadinspect_add_test(cad occt_bspline_test SOURCES occt_bspline_test.cpp DEPS cadinspect::cad cadinspect_occt)
 cadinspect_add_test(cad occt_surface_test SOURCES occt_surface_test.cpp DEPS cadinspect::cad cadinspect_occt)
+cadinspect_add_test(cad cad_file_check_test SOURCES cad_file_check_test.cpp occt_test_shapes.cpp
+  DEPS cadinspect::cad cadinspect_occt)
+cadinspect_add_test(cad cad_read_child_test SOURCES cad_read_child_test.cpp occt_test_shapes.cpp
+  DEPS cadinspect::cad cadinspect_occt)
