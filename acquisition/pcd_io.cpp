@@ -1,5 +1,6 @@
 // PCD (Point Cloud Library) point files, v0.6/0.7 headers, DATA ascii and binary.
 #include <cmath>
+#include <iterator>
 
 #include "acquisition/scan_io_internal.h"
 #include "common/atomic_file.h"
@@ -36,11 +37,16 @@ struct PcdHeader {
   std::string data;
   size_t data_offset = 0;
   size_t points_line_offset = 0;  // for messages about the point count
+  size_t fields_line_offset = 0;  // ... about the fields
+  size_t count_line_offset = 0;   // ... about the COUNT line (the FIELDS line when there is none)
 };
+
+constexpr const char* kPcdKeys[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
 
 Status ParsePcdHeader(const std::string& path, std::string_view file, PcdHeader* h) {
   size_t pos = 0;
   bool have_data = false;
+  size_t seen_at[std::size(kPcdKeys)] = {};  // line of each key, 0: not seen
   while (pos < file.size() && !have_data) {
     const size_t line_start = pos;
     const std::string_view line = Trim(NextLine(file, &pos));
@@ -48,6 +54,11 @@ Status ParsePcdHeader(const std::string& path, std::string_view file, PcdHeader*
     auto error = [&](const std::string& m) { return ErrorAtLine(path, file, line_start, m); };
     size_t p = 0;
     const std::string key(NextToken(line, &p));
+    for (size_t k = 0; k < std::size(kPcdKeys); ++k) {
+      if (key != kPcdKeys[k]) continue;
+      if (seen_at[k] > 0) return error("a second " + key + " line (the first is line " + std::to_string(seen_at[k]) + ")");
+      seen_at[k] = LineNumberAt(file, line_start);
+    }
     std::vector<std::string_view> values;
     for (std::string_view t = NextToken(line, &p); !t.empty(); t = NextToken(line, &p)) values.push_back(t);
     auto uints = [&](std::vector<uint64_t>* out) {
@@ -62,12 +73,14 @@ Status ParsePcdHeader(const std::string& path, std::string_view file, PcdHeader*
     if (key == "VERSION") {
     } else if (key == "FIELDS") {
       for (std::string_view v : values) h->fields.emplace_back(v);
+      h->fields_line_offset = line_start;
     } else if (key == "SIZE") {
       if (!uints(&h->sizes)) return error("malformed SIZE line");
     } else if (key == "TYPE") {
       for (std::string_view v : values) h->types.emplace_back(v);
     } else if (key == "COUNT") {
       if (!uints(&h->counts)) return error("malformed COUNT line");
+      h->count_line_offset = line_start;
     } else if (key == "WIDTH") {
       if (!one_uint(&h->width)) return error("malformed WIDTH line");
       h->have_width = true;
@@ -95,7 +108,10 @@ Status ParsePcdHeader(const std::string& path, std::string_view file, PcdHeader*
   h->data_offset = pos;
   const size_t n = h->fields.size();
   if (n == 0) return ErrorAtLine(path, file, 0, "PCD header has no FIELDS line");
-  if (h->counts.empty()) h->counts.assign(n, 1);
+  if (h->counts.empty()) {
+    h->counts.assign(n, 1);
+    h->count_line_offset = h->fields_line_offset;
+  }
   if (h->sizes.size() != n || h->types.size() != n || h->counts.size() != n) {
     return ErrorAtLine(path, file, 0, "PCD FIELDS, SIZE, TYPE and COUNT list different numbers of fields");
   }
@@ -126,6 +142,40 @@ Status ReadPcd(const std::string& path, std::string_view file, const ScanReadOpt
     return ErrorAtLine(path, file, h.data_offset - 1, "unknown PCD DATA '" + h.data + "' (expected ascii or binary)");
   }
   const bool binary = h.data == "binary";
+  if (const int repeated = RepeatedField(h.fields, [](const std::string& name) { return name == "_"; }); repeated >= 0) {
+    return ErrorAtLine(path, file, h.fields_line_offset, "PCD FIELDS: " + RepeatedFieldMessage(h.fields, repeated));
+  }
+  // Values per point and bytes per record, checked against the file before the per-value table
+  // is built: COUNT 1111111111 would otherwise allocate gigabytes.
+  uint64_t values_per_point = 0, record_bytes = 0;
+  for (size_t f = 0; f < h.fields.size(); ++f) {
+    uint64_t bytes = 0;
+    if (__builtin_add_overflow(values_per_point, h.counts[f], &values_per_point) ||
+        !CheckedMul(h.counts[f], h.sizes[f], &bytes) || __builtin_add_overflow(record_bytes, bytes, &record_bytes)) {
+      return ErrorAtLine(path, file, h.count_line_offset, "PCD field '" + h.fields[f] + "': COUNT " +
+                                                              std::to_string(h.counts[f]) + " overflows the record size");
+    }
+  }
+  const uint64_t available = file.size() - h.data_offset;
+  const uint64_t per_point = binary ? record_bytes : values_per_point;
+  if (h.points > 0 && per_point > available) {
+    return ErrorAtLine(path, file, h.count_line_offset,
+                       "one point has " + std::to_string(values_per_point) + " values (" + std::to_string(record_bytes) +
+                           " bytes, the sum of COUNT x SIZE), more than the " + std::to_string(available) +
+                           " bytes that follow the header (a corrupt COUNT or SIZE)");
+  }
+  size_t data_end = h.data_offset;
+  SkipWhitespace(file, &data_end);
+  if (h.points == 0) {
+    if (data_end < file.size()) {
+      return ErrorAtLine(path, file, h.points_line_offset,
+                         "the header declares 0 points (WIDTH " + std::to_string(h.width) + ", HEIGHT " + std::to_string(h.height) +
+                             ") but " + std::to_string(file.size() - h.data_offset) + " bytes of data follow it");
+    }
+    *scan = Scan();
+    info->format = binary ? "pcd-binary" : "pcd-ascii";
+    return Status::Ok();
+  }
   // Each field value: its offset in a binary record and its type.
   struct Value {
     std::string name;
@@ -146,7 +196,6 @@ Status ReadPcd(const std::string& path, std::string_view file, const ScanReadOpt
     }
   }
   // Checked against the file size before allocating: a header may declare 10^12 points.
-  const uint64_t available = file.size() - h.data_offset;
   uint64_t needed = 0;
   if (!CheckedMul(h.points, binary ? stride : values.size(), &needed) || needed > available) {
     return ErrorAtLine(path, file, h.points_line_offset,
@@ -167,6 +216,12 @@ Status ReadPcd(const std::string& path, std::string_view file, const ScanReadOpt
     for (size_t j = 0; j < values.size(); ++j) {
       if (targets[j].out) columns.push_back({values[j].offset, values[j].type, targets[j].out, targets[j].stride, targets[j].scale});
     }
+    if (needed != available) {
+      *scan = Scan();
+      return ErrorAtByte(path, h.data_offset + needed,
+                         std::to_string(available - needed) + " bytes of data follow the " + std::to_string(h.points) +
+                             " points the header declares (a wrong WIDTH/HEIGHT/POINTS, or bytes inserted)");
+    }
     DecodeBinaryColumns(file.data() + h.data_offset, h.points, stride, !HostIsLittleEndian(), columns);
   } else {
     size_t pos = h.data_offset;
@@ -181,6 +236,12 @@ Status ReadPcd(const std::string& path, std::string_view file, const ScanReadOpt
         }
         if (targets[j].out) targets[j].out[i * targets[j].stride] = value * targets[j].scale;
       }
+    }
+    SkipWhitespace(file, &pos);
+    if (pos < file.size()) {
+      *scan = Scan();
+      return ErrorAtLine(path, file, pos, "data after the " + std::to_string(h.points) + " points the header declares: " +
+                                              DescribeTokenAt(file, pos) + " (a wrong WIDTH/HEIGHT/POINTS, or rows inserted)");
     }
   }
   const Eigen::Vector3d viewpoint(h.viewpoint[0], h.viewpoint[1], h.viewpoint[2]);

@@ -34,6 +34,31 @@ int RoleOf(const std::string& name) {
 
 }  // namespace
 
+int RepeatedField(const std::vector<std::string>& names, bool (*skip)(const std::string&)) {
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (skip && skip(names[i])) continue;
+    const int role = RoleOf(names[i]);
+    for (size_t j = 0; j < i; ++j) {
+      if (skip && skip(names[j])) continue;
+      if (role >= 0 ? RoleOf(names[j]) == role : names[j] == names[i]) return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+std::string RepeatedFieldMessage(const std::vector<std::string>& names, int repeated) {
+  const int role = RoleOf(names[static_cast<size_t>(repeated)]);
+  for (int j = 0; j < repeated; ++j) {
+    const std::string& first = names[static_cast<size_t>(j)];
+    if (role >= 0 ? RoleOf(first) == role : first == names[static_cast<size_t>(repeated)]) {
+      const std::string& name = names[static_cast<size_t>(repeated)];
+      return "field '" + name + "' (number " + std::to_string(repeated + 1) + ") repeats " +
+             (first == name ? std::string("field ") + std::to_string(j + 1) : "'" + first + "', the same field");
+    }
+  }
+  return "a repeated field";
+}
+
 ScanBuilder::ScanBuilder(Scan* scan, size_t capacity, double mm_per_unit, bool keep_extra)
     : scan_(scan), n_(capacity), scale_(mm_per_unit), keep_extra_(keep_extra) {
   *scan_ = Scan();
@@ -209,6 +234,12 @@ Status ReadPlyScan(const std::string& path, std::string_view file, const ScanRea
   const int v = header.FindElement("vertex");
   if (v < 0) return ErrorAtLine(path, file, 0, "PLY file has no 'vertex' element");
   const PlyElement& element = header.elements[static_cast<size_t>(v)];
+  std::vector<std::string> names;
+  for (const PlyProperty& p : element.properties) names.push_back(p.name);
+  if (const int repeated = scan_io_internal::RepeatedField(names); repeated >= 0) {
+    return Status::InvalidInput(path + ": line " + std::to_string(element.header_line) + ": element 'vertex': " +
+                                scan_io_internal::RepeatedFieldMessage(names, repeated));
+  }
   ScanBuilder builder(scan, element.count, MillimetresPer(options.units), options.keep_extra_properties);
   std::vector<PlyBodyReader::Column> columns;
   for (size_t p = 0; p < element.properties.size(); ++p) {
@@ -223,6 +254,7 @@ Status ReadPlyScan(const std::string& path, std::string_view file, const ScanRea
   }
   PlyBodyReader reader(path, file, header);
   status = reader.Read(static_cast<size_t>(v), columns);
+  if (status.ok()) status = reader.Finish();
   if (!status.ok()) {
     *scan = Scan();
     return status;

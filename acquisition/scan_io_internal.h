@@ -24,7 +24,7 @@ class ScanBuilder {
   // capacity: points the decoder may write (an upper bound for XYZ, exact otherwise).
   ScanBuilder(Scan* scan, size_t capacity, double mm_per_unit, bool keep_extra);
   // Where field `name` (x, nx, normal_x, intensity, sensor_x, other) goes; a repeated name is
-  // ignored.
+  // ignored (readers refuse them first, RepeatedField).
   Target Add(const std::string& name);
   bool HasXyz() const { return have_[0] && have_[1] && have_[2]; }
   // Keeps the first n points of the capacity (XYZ, whose point count is known at the end).
@@ -41,6 +41,12 @@ class ScanBuilder {
   bool have_[10] = {};  // x y z nx ny nz intensity sx sy sz
   std::vector<double> intensity_;
 };
+
+// Index of the first of names that repeats an earlier one (the same name, or another name of
+// the same field: nx and normal_x), or -1. Skipped: names for which skip(name) is true.
+int RepeatedField(const std::vector<std::string>& names, bool (*skip)(const std::string&) = nullptr);
+// "'y' (line 3) is the same field as 'normal_y'"-style text for a repeated field of a reader.
+std::string RepeatedFieldMessage(const std::vector<std::string>& names, int repeated);
 
 // A column of a scan to write: values src[i * stride] (double) or src_f[i] (float).
 struct WriteColumn {

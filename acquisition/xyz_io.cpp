@@ -200,6 +200,9 @@ Status ReadXyz(const std::string& path, std::string_view file, const ScanReadOpt
   }
   std::vector<std::string> names = DefaultNames(columns);
   if (!header.empty()) names.assign(header.begin(), header.end());
+  if (const int repeated = RepeatedField(names); repeated >= 0) {
+    return ErrorAtLine(path, file, header_start, "header: " + RepeatedFieldMessage(names, repeated));
+  }
 
   const XyzLayout layout{columns, delimiter, names};
   // Two passes over chunks of lines in parallel: count the data lines of each chunk, then parse

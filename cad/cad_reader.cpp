@@ -145,6 +145,7 @@ Status ReadMeshModel(const std::string& path, const CadReadOptions& options, Cad
     s->message = status.message();
     return status;
   }
+  s->warnings = info.warnings;
   if (info.dropped_non_finite > 0)
     s->warnings.push_back(std::to_string(info.dropped_non_finite) +
                           " triangles with non-finite coordinates dropped");

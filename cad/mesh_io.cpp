@@ -166,7 +166,9 @@ Status ReadAsciiStl(const std::string& path, std::string_view file, double mm, M
     }
   }
   if (in_solid) {
-    CI_LOG(kWarning) << path << ": ascii STL ends without 'endsolid' after " << facets << " facets";
+    info->warnings.push_back("the ascii STL ends without 'endsolid' after " + std::to_string(facets) +
+                             " facets: it may be truncated");
+    CI_LOG(kWarning) << path << ": " << info->warnings.back();
   }
   if (facets == 0) return fail(file.size(), "ascii STL without any facet");
   info->format = "stl-ascii";

@@ -16,6 +16,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "cad/mesh.h"
 #include "common/status.h"
@@ -35,6 +36,7 @@ struct MeshReadInfo {
   size_t dropped_non_finite = 0;  // triangles dropped for NaN/Inf coordinates
   size_t degenerate_triangles = 0;
   size_t bytes = 0;               // file size
+  std::vector<std::string> warnings;  // e.g. an ascii STL that ends without 'endsolid' (truncated?)
 };
 
 // Reads a mesh; the format comes from the extension (.stl, .ply, .obj) and the content must

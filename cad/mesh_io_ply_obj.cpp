@@ -89,6 +89,7 @@ Status ReadPlyMesh(const std::string& path, std::string_view file, double mm, Me
     status = reader.Read(static_cast<size_t>(f), face_columns, list, sink);
     if (status.ok()) status = reader.Read(static_cast<size_t>(v), vertex_columns);
   }
+  if (status.ok()) status = reader.Finish();
   if (!status.ok()) return status;
   if (!face_ids.empty()) {
     mesh->triangle_face_id.resize(mesh->triangles.size());

@@ -27,6 +27,15 @@ constexpr TypeName kTypeNames[] = {
 
 std::string Quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 
+// Data after the body the header describes: an edited count or inserted bytes, which would
+// otherwise be read as garbage coordinates or ignored.
+Status TrailingData(const std::string& path, std::string_view file, size_t end, const PlyHeader& header) {
+  const std::string last = header.elements.empty() ? std::string("the header") : "element '" + header.elements.back().name + "'";
+  const std::string what = std::to_string(file.size() - end) + " bytes of data follow " + last +
+                           ", which the header's counts say is the end of the file (a wrong count, or bytes inserted)";
+  return header.encoding == PlyEncoding::kAscii ? ErrorAtLine(path, file, end, what) : ErrorAtByte(path, end, what);
+}
+
 // A list length must be a non-negative integer.
 bool ValidListLength(double n) { return n >= 0.0 && n == std::floor(n) && n < 4294967296.0; }
 
@@ -133,6 +142,7 @@ Status ParsePlyHeader(const std::string& path, std::string_view file, PlyHeader*
     size_t p = 0;
     const std::string_view keyword = NextToken(line, &p);
     if (keyword == "format") {
+      if (have_format) return error("a second 'format' line");
       PlyEncoding encoding;
       if (!FromString(std::string(NextToken(line, &p)), &encoding)) {
         return error("unknown PLY format " + Quoted(Trim(line)) +
@@ -152,6 +162,10 @@ Status ParsePlyHeader(const std::string& path, std::string_view file, PlyHeader*
         return error("malformed element line " + Quoted(Trim(line)) + " (expected 'element NAME COUNT')");
       }
       element.header_line = LineNumberAt(file, line_start);
+      if (const int first = header->FindElement(element.name); first >= 0) {
+        return error("element '" + element.name + "' declared twice (first on line " +
+                     std::to_string(header->elements[static_cast<size_t>(first)].header_line) + ")");
+      }
       header->elements.push_back(std::move(element));
     } else if (keyword == "property") {
       if (header->elements.empty()) return error("property before any element");
@@ -169,6 +183,10 @@ Status ParsePlyHeader(const std::string& path, std::string_view file, PlyHeader*
                                                                 property.count_type == ScalarType::kFloat64))) {
         return error("malformed property line " + Quoted(Trim(line)));
       }
+      if (header->elements.back().FindProperty(property.name) >= 0) {
+        return error("property '" + property.name + "' of element '" + header->elements.back().name +
+                     "' declared twice");
+      }
       header->elements.back().properties.push_back(std::move(property));
     } else if (keyword == "end_header") {
       have_end = true;
@@ -183,7 +201,9 @@ Status ParsePlyHeader(const std::string& path, std::string_view file, PlyHeader*
   // The promised body must fit in what follows the header: checked before any allocation.
   const uint64_t available = file.size() - pos;
   uint64_t needed = 0;
+  bool fixed = header->encoding != PlyEncoding::kAscii;  // needed is then the exact body size
   for (const PlyElement& e : header->elements) {
+    fixed = fixed && e.FixedStride() > 0;
     uint64_t per_item = 0;
     for (const PlyProperty& p : e.properties) {
       per_item += header->encoding == PlyEncoding::kAscii ? 1 : ScalarSize(p.is_list ? p.count_type : p.type);
@@ -198,6 +218,7 @@ Status ParsePlyHeader(const std::string& path, std::string_view file, PlyHeader*
           " each, but only " + std::to_string(available) + " bytes follow the header (truncated or corrupt file)");
     }
   }
+  if (fixed && needed != available) return TrailingData(path, file, pos + needed, *header);
   return Status::Ok();
 }
 
@@ -249,6 +270,16 @@ Status PlyBodyReader::Read(size_t index, const std::vector<Column>& columns, int
   const bool swap = (header_.encoding == PlyEncoding::kBinaryBigEndian) == HostIsLittleEndian();
   DecodeBinaryColumns(file_.data() + pos_, element.count, stride, swap, binary);
   pos_ += bytes;
+  return Status::Ok();
+}
+
+Status PlyBodyReader::Finish() {
+  while (next_element_ < header_.elements.size()) {
+    if (Status s = Read(next_element_, {}); !s.ok()) return s;
+  }
+  size_t end = pos_;
+  if (header_.encoding == PlyEncoding::kAscii) SkipWhitespace(file_, &end);
+  if (end < file_.size()) return TrailingData(path_, file_, end, header_);
   return Status::Ok();
 }
 

@@ -63,7 +63,9 @@ struct PlyHeader {
 // comment, obj_info, end_header; LF or CRLF). Every element count is checked against the bytes
 // after the header (binary: count * stride, or count * the smallest item for elements with
 // lists; ascii: at least one character per value), so a header declaring 10^12 vertices fails
-// here, before anything is allocated. Errors are kInvalidInput "path: line N: ...".
+// here, before anything is allocated; a binary body of fixed-size items must also end where
+// the file ends. An element or a property of one element declared twice, or a second format
+// line, is an error. Errors are kInvalidInput "path: line N: ...".
 Status ParsePlyHeader(const std::string& path, std::string_view file, PlyHeader* header);
 
 // The header text of header (format, comments, obj_info, elements), ending "end_header\n".
@@ -93,6 +95,9 @@ class PlyBodyReader {
   // offset (binary) or line (ascii), the element and the item.
   Status Read(size_t index, const std::vector<Column>& columns, int list_property = -1,
               const ListSink& sink = {});
+  // Reads (skips) the elements not read yet and checks that the file ends with the last one
+  // (ascii: whitespace may follow): data after it is kInvalidInput naming where it starts.
+  Status Finish();
 
  private:
   Status ReadAscii(const PlyElement& element, const std::vector<Column>& columns,

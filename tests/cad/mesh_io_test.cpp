@@ -197,6 +197,31 @@ TEST(MeshIoBadInput, PlyCountsIndicesAndMissingFaces) {
   EXPECT_THAT(ReadError(dir + "/cloud.ply").message(), HasSubstr("no faces"));
 }
 
+// A face count edited down (or data appended) leaves faces the header does not declare: refused,
+// not read as a smaller mesh.
+TEST(MeshIoBadInput, PlyDataBeyondItsCountsIsRefused) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_faces_ascii.ply"));
+  std::string five = cube;
+  five.replace(five.find("element face 6"), 14, "element face 5");
+  WriteBytes(dir + "/five.ply", five);
+  EXPECT_THAT(ReadError(dir + "/five.ply").message(), HasSubstr("five.ply: line 25: 12 bytes of data follow element 'face'"));
+  WriteBytes(dir + "/more.ply", cube + "4 0 1 2 3 7\n");
+  EXPECT_THAT(ReadError(dir + "/more.ply").message(), HasSubstr("more.ply: line 26: 12 bytes of data follow"));
+}
+
+// An ascii STL cut between two facets reads, with a warning the CAD reader passes on.
+TEST(MeshIoBadInput, AsciiStlWithoutEndsolidWarns) {
+  const std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_ascii.stl"));
+  const std::string path = testing::MakeTempDir() + "/cut.stl";
+  WriteBytes(path, cube.substr(0, cube.rfind("endsolid")));
+  MeshReadInfo info;
+  const Mesh mesh = Read(path, &info);
+  EXPECT_EQ(mesh.num_triangles(), 12u);
+  ASSERT_EQ(info.warnings.size(), 1u);
+  EXPECT_THAT(info.warnings[0], HasSubstr("ends without 'endsolid' after 12 facets: it may be truncated"));
+}
+
 TEST(MeshIoBadInput, ObjIndicesAndNaNVertices) {
   const std::string dir = testing::MakeTempDir();
   WriteBytes(dir + "/range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
