@@ -94,7 +94,7 @@ bool DefectSpec::Check(std::string* error) const {
   return true;
 }
 
-Status ParseDefectSpec(const std::string& yaml_text, const std::string& source, DefectSpec* spec) {
+Status ParseDefectSpec(const std::string& yaml_text, const std::string& source, DefectSpec* spec, int max_defects) {
   using namespace yaml_fields;
   YAML::Node root;
   Status st = LoadText(yaml_text, source, &root);
@@ -109,6 +109,10 @@ Status ParseDefectSpec(const std::string& yaml_text, const std::string& source, 
   if (!st.ok()) return st;
   const YAML::Node list = root["defects"];
   if (list && !list.IsNull() && !list.IsSequence()) return Error(source, list, "defects must be a list");
+  if (list && list.IsSequence() && list.size() > static_cast<size_t>(std::max(max_defects, 0))) {
+    return Error(source, list, "defects lists " + std::to_string(list.size()) + " entries, more than the limit of " +
+                                   std::to_string(max_defects) + " (kMaxDefects; each ray evaluates every defect of its face)");
+  }
   const Range kPositive{0, kInf, true, true};
   const Range kNonZero{-kInf, kInf, true, true};
   const Range kFaceRange{1, 1e9, false, false};
@@ -159,11 +163,11 @@ Status ParseDefectSpec(const std::string& yaml_text, const std::string& source, 
   return Status::Ok();
 }
 
-Status LoadDefectSpec(const std::string& path, DefectSpec* spec) {
+Status LoadDefectSpec(const std::string& path, DefectSpec* spec, int max_defects) {
   std::string text;
   Status st = ReadFileBytes(path, &text);
   if (!st.ok()) return st;
-  return ParseDefectSpec(text, path, spec);
+  return ParseDefectSpec(text, path, spec, max_defects);
 }
 
 std::string DefectSpecToYaml(const DefectSpec& spec) {

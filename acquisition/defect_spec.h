@@ -50,6 +50,10 @@ struct DefectSpec {
   bool Check(std::string* error) const;
 };
 
+// The most defects a spec may hold by default: every simulated ray on a face evaluates each of
+// that face's defects, so the count bounds the simulation's work.
+inline constexpr int kMaxDefects = 1000;
+
 // Parses defects YAML:
 //   defects:
 //     - {face: 7, type: bump, height_mm: 0.3, radius_mm: 8, center_mm: [x, y, z]}
@@ -59,9 +63,11 @@ struct DefectSpec {
 //     - {face: 9, type: radius, delta_radius_mm: 0.02}
 //     - {face: 9, type: taper, taper_mm: 0.02}
 //     - {face: 1, type: pocket, depth_mm: 1.0, radius_mm: 4, wall_mm: 0.5}
-// Unknown keys, missing keys, wrong signs are kInvalidInput naming the key and the source.
-Status ParseDefectSpec(const std::string& yaml_text, const std::string& source_name, DefectSpec* spec);
-Status LoadDefectSpec(const std::string& path, DefectSpec* spec);
+// Unknown keys, keys given twice, missing keys, wrong signs and more than max_defects entries
+// are kInvalidInput naming the key and the source.
+Status ParseDefectSpec(const std::string& yaml_text, const std::string& source_name, DefectSpec* spec,
+                       int max_defects = kMaxDefects);
+Status LoadDefectSpec(const std::string& path, DefectSpec* spec, int max_defects = kMaxDefects);
 // YAML text that ParseDefectSpec reads back to the same spec.
 std::string DefectSpecToYaml(const DefectSpec& spec);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -159,7 +160,126 @@ CameraPlan PlaceCamera(const SensorOptions& sensor, double table_z_mm) {
   return c;
 }
 
+// The part's vertices in the scan frame (view 0) and their bounding box.
+Eigen::AlignedBox3d PartInScan(const Mesh& mesh, const RigidTransform& scan_from_cad, std::vector<Eigen::Vector3d>* in_scan) {
+  in_scan->clear();
+  in_scan->reserve(mesh.vertices.size());
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    in_scan->push_back(scan_from_cad * v);
+    box.extend(in_scan->back());
+  }
+  return box;
+}
+
+// Where the part lies in one gantry view: the view's table motion and the part's extent (plus
+// scan_margin_mm) along the scan and profile directions and in height, machine frame.
+struct ViewExtent {
+  RigidTransform machine_from_scan;
+  Eigen::Vector3d scan_dir, profile_dir;  // machine frame, unit
+  double s_lo = 0.0, s_hi = 0.0, p_lo = 0.0, p_hi = 0.0, z_lo = 0.0, z_hi = 0.0;
+  // Counts in double: before the limits are checked they may not fit an int.
+  double passes = 0.0;
+  double profiles_per_pass = 0.0;
+};
+
+ViewExtent MeasureView(const SensorOptions& sensor, const std::vector<Eigen::Vector3d>& in_scan,
+                       const Eigen::Vector3d& centre, const RotaryView& view) {
+  ViewExtent e;
+  const double a = sensor.scan_direction_deg * kDegToRad;
+  e.scan_dir = Eigen::Vector3d(-std::sin(a), std::cos(a), 0.0);
+  e.profile_dir = Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);  // scan_dir turned by -90 deg
+  // The table turns about its vertical axis through the footprint centre, then tilts about
+  // the machine x axis through the same point.
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(view.tilt_deg * kDegToRad, Eigen::Vector3d::UnitX()) *
+                             Eigen::AngleAxisd(view.rotation_deg * kDegToRad, Eigen::Vector3d::UnitZ()))
+                                .toRotationMatrix();
+  e.machine_from_scan = RigidTransform(r, centre - r * centre);
+  e.s_lo = e.p_lo = e.z_lo = std::numeric_limits<double>::infinity();
+  e.s_hi = e.p_hi = e.z_hi = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& v : in_scan) {
+    const Eigen::Vector3d m = e.machine_from_scan * v;
+    e.s_lo = std::min(e.s_lo, m.dot(e.scan_dir));
+    e.s_hi = std::max(e.s_hi, m.dot(e.scan_dir));
+    e.p_lo = std::min(e.p_lo, m.dot(e.profile_dir));
+    e.p_hi = std::max(e.p_hi, m.dot(e.profile_dir));
+    e.z_lo = std::min(e.z_lo, m.z());
+    e.z_hi = std::max(e.z_hi, m.z());
+  }
+  e.s_lo -= sensor.scan_margin_mm;
+  e.s_hi += sensor.scan_margin_mm;
+  e.p_lo -= sensor.scan_margin_mm;
+  e.p_hi += sensor.scan_margin_mm;
+  const double swath_mm = 2.0 * sensor.standoff_mm * std::tan(0.5 * sensor.field_of_view_deg * kDegToRad);
+  const double pass_spacing_mm = swath_mm * (1.0 - sensor.pass_overlap);
+  const double width = e.p_hi - e.p_lo;
+  e.passes = width <= swath_mm ? 1.0 : std::ceil((width - swath_mm) / pass_spacing_mm) + 1.0;
+  e.profiles_per_pass = std::floor((e.s_hi - e.s_lo) / sensor.profile_step_mm) + 1.0;
+  return e;
+}
+
+// count: of what (profiles or rays), at least that many when views remain uncounted.
+Status OverLimit(double count, const char* what, bool at_least, const std::string& detail, const char* limit_name,
+                 int64_t limit, const char* remedy) {
+  char text[640];
+  std::snprintf(text, sizeof(text), "the scan plan needs %s%.3g %s (%s), more than ScanPlanLimits::%s = %lld; %s",
+                at_least ? "at least " : "", count, what, detail.c_str(), limit_name, static_cast<long long>(limit),
+                remedy);
+  return Status::InvalidInput(text);
+}
+
 }  // namespace
+
+bool ScanPlanLimits::Check(std::string* error) const {
+  std::string m;
+  if (!(max_profiles > 0 && max_profiles <= std::numeric_limits<int>::max())) {
+    m = "ScanPlanLimits::max_profiles = " + std::to_string(max_profiles) + ", must be in [1, 2^31 - 1]";
+  } else if (!(max_rays > 0)) {
+    m = "ScanPlanLimits::max_rays = " + std::to_string(max_rays) + ", must be > 0";
+  }
+  if (m.empty()) return true;
+  if (error) *error = m;
+  return false;
+}
+
+Status CheckScanPlanSize(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad,
+                         const ScanPlanLimits& limits) {
+  if (sensor.kind == SensorKind::kCamera) {
+    const double rays = static_cast<double>(sensor.camera_columns) * sensor.camera_rows;
+    if (rays <= static_cast<double>(limits.max_rays)) return Status::Ok();
+    return OverLimit(rays, "rays", false,
+                     "camera_columns = " + std::to_string(sensor.camera_columns) +
+                         " x camera_rows = " + std::to_string(sensor.camera_rows),
+                     "max_rays", limits.max_rays, "lower camera_columns or camera_rows");
+  }
+  std::vector<Eigen::Vector3d> in_scan;
+  const Eigen::AlignedBox3d box = PartInScan(mesh, scan_from_cad, &in_scan);
+  if (in_scan.empty()) return Status::Ok();
+  const Eigen::Vector3d centre(box.center().x(), box.center().y(), box.min().z());
+  double total_profiles = 0.0;  // over the views so far
+  for (size_t k = 0; k < sensor.views.size(); ++k) {
+    const ViewExtent e = MeasureView(sensor, in_scan, centre, sensor.views[k]);
+    total_profiles += e.passes * e.profiles_per_pass;
+    const double rays = total_profiles * sensor.points_per_profile;
+    const bool profiles_over = !(total_profiles <= static_cast<double>(limits.max_profiles));
+    if (!profiles_over && rays <= static_cast<double>(limits.max_rays)) continue;
+    char detail[320];
+    std::snprintf(detail, sizeof(detail),
+                  "view %zu of %zu: %.0f pass(es) x %.4g profiles, profile_step_mm = %g over %.4g mm of scan length "
+                  "with scan_margin_mm = %g",
+                  k + 1, sensor.views.size(), e.passes,
+                  e.profiles_per_pass, sensor.profile_step_mm, e.s_hi - e.s_lo, sensor.scan_margin_mm);
+    const bool at_least = k + 1 < sensor.views.size();
+    if (profiles_over) {
+      return OverLimit(total_profiles, "profiles", at_least, detail, "max_profiles", limits.max_profiles,
+                       "raise profile_step_mm or lower scan_margin_mm");
+    }
+    return OverLimit(rays, "rays", at_least,
+                     std::string(detail) + ", points_per_profile = " + std::to_string(sensor.points_per_profile),
+                     "max_rays", limits.max_rays, "raise profile_step_mm or lower points_per_profile");
+  }
+  return Status::Ok();
+}
 
 ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad,
                        const std::vector<std::shared_ptr<const Mesh>>& object_meshes, Status* status) {
@@ -171,12 +291,7 @@ ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const Rigi
 
   // The part's vertices in the scan frame (view 0): footprint centre and lowest point.
   std::vector<Eigen::Vector3d> in_scan;
-  in_scan.reserve(mesh.vertices.size());
-  Eigen::AlignedBox3d box;
-  for (const Eigen::Vector3d& v : mesh.vertices) {
-    in_scan.push_back(scan_from_cad * v);
-    box.extend(in_scan.back());
-  }
+  const Eigen::AlignedBox3d box = PartInScan(mesh, scan_from_cad, &in_scan);
   if (in_scan.empty()) return plan;
   const Eigen::Vector3d centre(box.center().x(), box.center().y(), box.min().z());
 
@@ -206,47 +321,21 @@ ScanPlan BuildScanPlan(const SensorOptions& sensor, const Mesh& mesh, const Rigi
     return plan;
   }
 
-  const double a = sensor.scan_direction_deg * kDegToRad;
-  const Eigen::Vector3d scan_dir(-std::sin(a), std::cos(a), 0.0);
-  const Eigen::Vector3d profile_dir(std::cos(a), std::sin(a), 0.0);  // scan_dir turned by -90 deg
   const double swath_mm = 2.0 * sensor.standoff_mm * std::tan(plan.half_fov_rad);
   const double pass_spacing_mm = swath_mm * (1.0 - sensor.pass_overlap);
-
   for (size_t k = 0; k < sensor.views.size(); ++k) {
-    const RotaryView& view = sensor.views[k];
-    // The table turns about its vertical axis through the footprint centre, then tilts about
-    // the machine x axis through the same point.
-    const Eigen::Matrix3d r = (Eigen::AngleAxisd(view.tilt_deg * kDegToRad, Eigen::Vector3d::UnitX()) *
-                               Eigen::AngleAxisd(view.rotation_deg * kDegToRad, Eigen::Vector3d::UnitZ()))
-                                  .toRotationMatrix();
-    const RigidTransform machine_from_scan(r, centre - r * centre);
+    const ViewExtent e = MeasureView(sensor, in_scan, centre, sensor.views[k]);
     ViewPlan vp;
-    vp.scan_from_machine = machine_from_scan.Inverse();
+    vp.scan_from_machine = e.machine_from_scan.Inverse();
     vp.cad_from_machine = scan_from_cad.Inverse() * vp.scan_from_machine;
-    vp.scan_dir = scan_dir;
-    vp.profile_dir = profile_dir;
-    double s_lo = std::numeric_limits<double>::infinity(), s_hi = -s_lo;
-    double p_lo = s_lo, p_hi = -s_lo, z_lo = s_lo, z_hi = -s_lo;
-    for (const Eigen::Vector3d& v : in_scan) {
-      const Eigen::Vector3d m = machine_from_scan * v;
-      s_lo = std::min(s_lo, m.dot(scan_dir));
-      s_hi = std::max(s_hi, m.dot(scan_dir));
-      p_lo = std::min(p_lo, m.dot(profile_dir));
-      p_hi = std::max(p_hi, m.dot(profile_dir));
-      z_lo = std::min(z_lo, m.z());
-      z_hi = std::max(z_hi, m.z());
-    }
-    s_lo -= sensor.scan_margin_mm;
-    s_hi += sensor.scan_margin_mm;
-    p_lo -= sensor.scan_margin_mm;
-    p_hi += sensor.scan_margin_mm;
-    vp.sensor_z_mm = 0.5 * (z_lo + z_hi) + sensor.standoff_mm;
-    vp.scan_start_mm = s_lo;
+    vp.scan_dir = e.scan_dir;
+    vp.profile_dir = e.profile_dir;
+    vp.sensor_z_mm = 0.5 * (e.z_lo + e.z_hi) + sensor.standoff_mm;
+    vp.scan_start_mm = e.s_lo;
     vp.profile_step_mm = sensor.profile_step_mm;
-    vp.num_profiles = static_cast<int>(std::floor((s_hi - s_lo) / sensor.profile_step_mm)) + 1;
-    const double width = p_hi - p_lo;
-    const int passes = width <= swath_mm ? 1 : static_cast<int>(std::ceil((width - swath_mm) / pass_spacing_mm)) + 1;
-    const double mid = 0.5 * (p_lo + p_hi);
+    vp.num_profiles = static_cast<int>(e.profiles_per_pass);
+    const int passes = static_cast<int>(e.passes);
+    const double mid = 0.5 * (e.p_lo + e.p_hi);
     for (int i = 0; i < passes; ++i) vp.pass_offsets_mm.push_back(mid + (i - 0.5 * (passes - 1)) * pass_spacing_mm);
     for (int i = 0; i < passes; ++i) {
       for (int j = 0; j < vp.num_profiles; ++j) plan.jobs.push_back({static_cast<int>(k), i, j});

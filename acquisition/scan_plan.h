@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "acquisition/sensor_options.h"
@@ -88,6 +89,25 @@ struct ScanPlan {
   // Unit direction of ray `sample` (0 .. points_per_profile - 1) of a profile, machine frame.
   Eigen::Vector3d RayDirection(const ProfileJob& job, int sample) const;
 };
+
+// Work bounds of a scan plan, checked before its profiles are laid out: a sensor file with
+// profile_step_mm: 1e-5 asks for tens of millions of profiles (and gigabytes), and
+// points_per_profile multiplies the rays. The defaults allow ~100 times the rays of a
+// million-point scan.
+struct ScanPlanLimits {
+  // Most profiles over every view and pass (bookkeeping ~0.2 kB each before a ray is cast), > 0.
+  int64_t max_profiles = 2'000'000;
+  // Most rays, profiles x points_per_profile (~1 us of one core each, ~0.2 kB per return), > 0.
+  int64_t max_rays = 200'000'000;
+  bool Check(std::string* error) const;
+};
+
+// kInvalidInput naming the sensor keys (profile_step_mm, scan_margin_mm, points_per_profile,
+// views; camera_columns/rows for a camera) when the scan of mesh at scan_from_cad would exceed
+// limits. From the part's extent alone: nothing of the plan is allocated. Call it before
+// BuildScanPlan, which lays out whatever it is given.
+Status CheckScanPlanSize(const SensorOptions& sensor, const Mesh& mesh, const RigidTransform& scan_from_cad,
+                         const ScanPlanLimits& limits);
 
 // Lays out the scan of a part whose tessellation is mesh (CAD frame) placed at scan_from_cad:
 // for each view, the part's footprint (plus scan_margin_mm) is covered by passes along the

@@ -33,7 +33,7 @@ const std::vector<DoubleField>& DoubleFields() {
       {"pass_overlap", &SensorOptions::pass_overlap, {0, 0.9, false, false}},
       {"scan_margin_mm", &SensorOptions::scan_margin_mm, {0, kInf, false, true}},
       {"range_sigma_mm", &SensorOptions::range_sigma_mm, {0, kInf, false, true}},
-      {"noise_incidence_exponent", &SensorOptions::noise_incidence_exponent, {0, kInf, false, true}},
+      {"noise_incidence_exponent", &SensorOptions::noise_incidence_exponent, {0, 4, false, false}},
       {"max_incidence_deg", &SensorOptions::max_incidence_deg, {0, 90, true, false}},
       {"dropout_probability", &SensorOptions::dropout_probability, {0, 1, false, true}},
       {"outlier_fraction", &SensorOptions::outlier_fraction, {0, 0.8, false, false}},
@@ -153,6 +153,15 @@ bool SensorOptions::Check(std::string* error) const {
   if (depth_of_field_mm >= 2.0 * standoff_mm) {
     return fail(FieldError("depth_of_field_mm", depth_of_field_mm, Range{0, 2.0 * standoff_mm, true, true}) +
                 " (below 2 * standoff_mm)");
+  }
+  // Noise or spikes beyond the measuring range are not a sensor: the points would land anywhere.
+  if (range_sigma_mm >= depth_of_field_mm) {
+    return fail(FieldError("range_sigma_mm", range_sigma_mm, Range{0, depth_of_field_mm, false, true}) +
+                " (below depth_of_field_mm)");
+  }
+  if (speckle_max_mm > depth_of_field_mm) {
+    return fail(FieldError("speckle_max_mm", speckle_max_mm, Range{0, depth_of_field_mm, true, false}) +
+                " (at most depth_of_field_mm)");
   }
   if (speckle_min_mm > speckle_max_mm) {
     return fail(FieldError("speckle_min_mm", speckle_min_mm, Range{0, speckle_max_mm, true, false}) +

@@ -99,11 +99,11 @@ struct SensorOptions {
   std::vector<RotaryView> views = {RotaryView{}};
 
   // --- error model ---
-  // Range noise sigma along the ray at range standoff_mm and normal incidence, mm, >= 0
-  // (0.025 mm: the sensor class of the inspection paper). Grows as (range / standoff)^2
-  // (triangulation) and as cos(incidence)^-noise_incidence_exponent.
+  // Range noise sigma along the ray at range standoff_mm and normal incidence, mm, in
+  // [0, depth_of_field_mm) (0.025 mm: the sensor class of the inspection paper). Grows as
+  // (range / standoff)^2 (triangulation) and as cos(incidence)^-noise_incidence_exponent.
   double range_sigma_mm = 0.025;
-  // Exponent of the incidence growth of sigma, >= 0. With 1 the noise measured along the
+  // Exponent of the incidence growth of sigma, in [0, 4]. With 1 the noise measured along the
   // surface normal is independent of the incidence angle.
   double noise_incidence_exponent = 1.0;
   // Rays meeting a surface at more than this angle from its normal return nothing, degrees,
@@ -118,7 +118,7 @@ struct SensorOptions {
   // beyond it are thinned and speckle/multipath make up the rest, in [0, 1].
   double clutter_share = 0.5;
   // Speckle spikes move the point along the ray by a magnitude uniform in
-  // [speckle_min_mm, speckle_max_mm] and a random sign, mm, 0 < min <= max.
+  // [speckle_min_mm, speckle_max_mm] and a random sign, mm, 0 < min <= max <= depth_of_field_mm.
   double speckle_min_mm = 0.5;
   double speckle_max_mm = 5.0;
   // Share of the spurious surface outliers that are multipath where a concave neighbour

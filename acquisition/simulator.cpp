@@ -283,6 +283,7 @@ void EmitProfile(const Context& c, const ProfileJob& job, const std::vector<Retu
     const double sigma = RangeSigmaMm(c.sensor, r.t_mm, r.cos_incidence);
     t += rng.Normal(0.0, sigma);
     const Eigen::Vector3d m_c = o_c + t * d_c;
+    if (!m_c.allFinite()) continue;  // no point rather than a non-finite one (extreme noise settings)
     if (truth.kind == PointKind::kSurface) {
       out->min_sigma_mm = std::min(out->min_sigma_mm, sigma);
       out->max_sigma_mm = std::max(out->max_sigma_mm, sigma);
@@ -301,6 +302,18 @@ void EmitProfile(const Context& c, const ProfileJob& job, const std::vector<Retu
     if (c.options.keep_sensor_origins) out->origins.push_back(c.scan_from_cad * o_c);
     out->truth.push_back(truth);
   }
+}
+
+// Where the rays went when none returned from the part, with the sensor keys that decide it.
+std::string NoPointsMessage(const SimulationSummary& s) {
+  std::ostringstream m;
+  m << "no ray returned a point from the part: of " << s.rays << " rays, " << s.missed
+    << " missed it (the pose, field_of_view_deg, scan_margin_mm), " << s.out_of_depth
+    << " met it outside the depth of field (standoff_mm, depth_of_field_mm), " << s.grazing
+    << " at grazing incidence (max_incidence_deg), " << s.occluded << " out of the detector's view (baseline_mm), "
+    << s.random_dropouts << " were dropped (dropout_probability), " << s.refine_failed
+    << " could not be placed on the exact surface";
+  return m.str();
 }
 
 }  // namespace
@@ -355,6 +368,9 @@ SimulationSummary RunSimulation(const SimulationOptions& options, const CadModel
   const SensorOptions& sensor = options.sensor;
   const RigidTransform scan_from_cad = SimulationPose(options, model);
   summary.cad_from_scan = scan_from_cad.Inverse();
+  if (Status sized = CheckScanPlanSize(sensor, mesh, scan_from_cad, options.plan_limits); !sized.ok()) {
+    return finish(SimulationSummary::Termination::kOverLimit, sized.message());
+  }
   const ScanPlan plan = BuildScanPlan(sensor, mesh, scan_from_cad, options.object_meshes, &st);
   if (!st.ok()) return finish(SimulationSummary::Termination::kInvalidInput, st.message());
   summary.views = static_cast<int>(plan.views.size());
@@ -412,10 +428,7 @@ SimulationSummary RunSimulation(const SimulationOptions& options, const CadModel
     summary.refine_failed += k.refine_failed;
     for (const Return& r : returns[static_cast<size_t>(j)]) (r.kind == PointKind::kSurface ? genuine_surface : genuine_clutter)++;
   }
-  if (genuine_surface == 0) {
-    return finish(SimulationSummary::Termination::kNoPoints,
-                  "no ray returned a point from the part (check the pose, stand-off and depth of field)");
-  }
+  if (genuine_surface == 0) return finish(SimulationSummary::Termination::kNoPoints, NoPointsMessage(summary));
 
   // Outlier budget over P surface and C fixture returns: N points of which f N outliers, at
   // most s f N of them fixture returns (thinned with probability 1 - keep_clutter), the rest

@@ -22,6 +22,7 @@
 
 #include "acquisition/defect_spec.h"
 #include "acquisition/scan.h"
+#include "acquisition/scan_plan.h"
 #include "acquisition/sensor_options.h"
 #include "acquisition/truth_io.h"
 #include "cad/cad_model.h"
@@ -59,6 +60,8 @@ struct SimulationOptions {
   bool keep_sensor_origins = false;
   // The models of sensor.objects, parallel to it (the caller reads them), CAD frame of each.
   std::vector<std::shared_ptr<const Mesh>> object_meshes;
+  // Work bounds of the scan plan (profiles, rays): more is refused before anything is cast.
+  ScanPlanLimits plan_limits;
 
   bool Check(std::string* error) const;
 };
@@ -70,6 +73,7 @@ struct SimulationSummary {
     kNoPoints,      // every ray missed or was rejected: nothing to write
     kInvalidInput,  // bad options, defect spec not matching the model, model without mesh
     kCancelled,
+    kOverLimit,     // the sensor's scan plan exceeds plan_limits (message names the sensor keys)
   };
   Termination termination = Termination::kNotRun;
   std::string message;

@@ -1,5 +1,6 @@
 // SimulationOptions checks, enum names and the SimulationSummary reports (simulator.h).
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 #include "acquisition/simulator.h"
@@ -7,7 +8,8 @@
 namespace cadinspect {
 namespace {
 
-constexpr const char* kTerminationNames[] = {"not_run", "success", "no_points", "invalid_input", "cancelled"};
+constexpr const char* kTerminationNames[] = {"not_run", "success", "no_points", "invalid_input", "cancelled",
+                                             "over_limit"};
 
 }  // namespace
 
@@ -29,6 +31,7 @@ bool SimulationOptions::Check(std::string* error) const {
   if (!sensor.Check(&why)) return fail(why);
   if (!defects.Check(&why)) return fail(why);
   if (!projection.Check(&why)) return fail(why);
+  if (!plan_limits.Check(&why)) return fail("SimulationOptions::plan_limits: " + why);
   if (!(random_max_tilt_deg >= 0.0 && random_max_tilt_deg <= 180.0)) {
     return fail("SimulationOptions::random_max_tilt_deg = " + std::to_string(random_max_tilt_deg) + ", must be in [0, 180]");
   }
@@ -44,7 +47,7 @@ const char* ToString(SimulationSummary::Termination termination) {
 }
 
 bool FromString(const std::string& text, SimulationSummary::Termination* termination) {
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < static_cast<int>(std::size(kTerminationNames)); ++i) {
     if (text == kTerminationNames[i]) {
       *termination = static_cast<SimulationSummary::Termination>(i);
       return true;

@@ -100,8 +100,16 @@ Status ReadVector(const std::string& source, const std::string& key, const YAML:
 
 Status CheckKeys(const std::string& source, const YAML::Node& map, const std::string& where,
                  const std::vector<std::string>& known) {
+  std::vector<std::pair<std::string, int>> seen;  // key, line (0-based; -1 unknown)
   for (const auto& kv : map) {
     const std::string key = kv.first.Scalar();
+    // YAML maps have unique keys, but the parser keeps the first of two: the second would be ignored.
+    for (const auto& [other, line] : seen) {
+      if (other != key) continue;
+      return Error(source, kv.first, "key '" + where + key + "' given twice" +
+                                         (line >= 0 ? " (first on line " + std::to_string(line + 1) + ")" : std::string()));
+    }
+    seen.emplace_back(key, kv.first.Mark().line);
     bool found = false;
     for (const std::string& k : known) found = found || k == key;
     if (!found) {

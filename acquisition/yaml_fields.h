@@ -45,8 +45,8 @@ Status ReadBool(const std::string& source, const std::string& key, const YAML::N
 // A list of exactly `size` numbers into out[0..size).
 Status ReadVector(const std::string& source, const std::string& key, const YAML::Node& node,
                   int size, double* out);
-// Every key of map is one of known; otherwise the message lists them. where prefixes the
-// key in the message ("views[2].").
+// Every key of map is one of known (otherwise the message lists them) and appears once. where
+// prefixes the key in the message ("views[2].").
 Status CheckKeys(const std::string& source, const YAML::Node& map, const std::string& where,
                  const std::vector<std::string>& known);
 }  // namespace cadinspect::yaml_fields

@@ -137,8 +137,9 @@ int RunSimulateCommand(const std::vector<std::string>& args) {
     case SimulationSummary::Termination::kCancelled: return FailCommand(kName, Status::Cancelled(summary.message));
     case SimulationSummary::Termination::kInvalidInput:  // a defect that does not fit the model
       return FailCommand(kName, Status::InvalidInput((defects_path.empty() ? cad_path : defects_path) + ": " + summary.message));
-    default:  // no point: the pose, stand-off or depth of field miss the part
-      return FailCommand(kName, Status::InvalidInput(cad_path + ": " + summary.message));
+    default:  // too much work, or no point: the sensor's keys (or the pose) decide both
+      return FailCommand(kName, Status::InvalidInput((sensor_path.empty() ? std::string("the default sensor") : sensor_path) +
+                                                     " on " + cad_path + ": " + summary.message));
   }
   truth.cad_path = cad_path;
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <set>
 #include <sstream>
@@ -99,6 +100,35 @@ Status ReadBandKeys(const std::string& src, const YAML::Node& map, const std::st
     out->size = t;
   }
   return Status::Ok();
+}
+
+// A name goes into every report (PDF title, result.json): one line of bounded length.
+Status CheckName(const std::string& src, const YAML::Node& node, const std::string& key) {
+  const std::string& name = node.Scalar();
+  if (name.size() > kMaxSpecNameBytes) {
+    return yf::Error(src, node, key + " is " + std::to_string(name.size()) + " bytes long, at most " +
+                                    std::to_string(kMaxSpecNameBytes) + " (it is printed on every report page)");
+  }
+  if (name.find_first_of("\n\r") != std::string::npos) return yf::Error(src, node, key + " must be one line");
+  return Status::Ok();
+}
+
+// text as a YAML double-quoted scalar: backslash, quote and control characters escaped.
+std::string YamlQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char code[8];
+      std::snprintf(code, sizeof(code), "\\x%02x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += code;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
 }
 
 std::string Describe(const FaceTolerance& t, size_t index) {
@@ -237,7 +267,11 @@ Status ParseToleranceSpec(const std::string& text, const std::string& source_nam
     ToleranceSpec out;
     out.source = source_name;
     out.name = source_name.substr(source_name.find_last_of('/') + 1);
-    if (root["name"]) out.name = root["name"].Scalar();
+    if (const YAML::Node name = root["name"]) {
+      if (!name.IsScalar()) return AsArgument(yf::Error(src, name, "name must be a text"));
+      if (!(st = CheckName(src, name, "name")).ok()) return AsArgument(st);
+      out.name = name.Scalar();
+    }
     if (const YAML::Node u = root["units"]) {
       if (!u.IsScalar() || !FromString(u.Scalar(), &out.units)) {
         return AsArgument(yf::Error(src, u, "units = '" + (u.IsScalar() ? u.Scalar() : std::string("?")) +
@@ -273,6 +307,7 @@ Status ParseToleranceSpec(const std::string& text, const std::string& source_nam
         } else if (f["name"]) {
           t.name = f["name"].Scalar();
           if (t.name.empty()) return AsArgument(yf::Error(src, f["name"], where + "name is empty"));
+          if (!(st = CheckName(src, f["name"], where + "name")).ok()) return AsArgument(st);
         } else {
           return AsArgument(yf::Error(src, f, where + "id or " + where + "name is required"));
         }
@@ -354,14 +389,14 @@ std::string ToleranceSpecToYaml(const ToleranceSpec& spec) {
     }
   };
   y << "units: mm\n";
-  y << "name: \"" << spec.name << "\"\n";
+  y << "name: " << YamlQuoted(spec.name) << "\n";
   y << "outlier_distance: " << spec.outlier_distance_mm << "\n";
   y << "default:\n";
   band(spec.defaults, "  ");
   if (!spec.faces.empty()) y << "faces:\n";
   for (const FaceTolerance& t : spec.faces) {
     if (t.id > 0) y << "  - id: " << t.id << "\n";
-    else y << "  - name: \"" << t.name << "\"\n";
+    else y << "  - name: " << YamlQuoted(t.name) << "\n";
     band(t, "    ");
   }
   if (!spec.alignment_face_ids.empty()) {

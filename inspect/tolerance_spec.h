@@ -4,7 +4,7 @@
 // from YAML (JSON accepted: it is parsed as YAML flow style). Every value is held in mm.
 //
 //   units: mm                 # mm | cm | m | in: unit of every length in the file
-//   name: "bracket rev B"     # optional; default: the file name
+//   name: "bracket rev B"     # optional; default: the file name; one line, <= 256 bytes
 //   outlier_distance: 1.0     # |deviation| beyond this is an outlier (paper Fig. 7 counts)
 //   default:                  # every face not listed; each face entry may override any key
 //     lower: -0.1             # band, lower < upper (asymmetric allowed)
@@ -29,8 +29,9 @@
 //     fail_overrides_inconclusive: true
 //     form_errors: removable  # removable | strict (strict: any form/size violation is FAIL)
 //
-// Errors (unknown keys, unknown faces, lower >= upper, negative tolerances) name the file, line
-// and key and have StatusCode::kInvalidArgument (exit 2): nothing is run.
+// Errors (unknown keys, keys given twice, unknown faces, lower >= upper, negative tolerances,
+// names longer than kMaxSpecNameBytes) name the file, line and key and have
+// StatusCode::kInvalidArgument (exit 2): nothing is run.
 
 #include <optional>
 #include <string>
@@ -42,6 +43,9 @@
 namespace cadinspect {
 
 struct CadModel;
+
+// Longest `name:` (of the spec or a face entry), bytes.
+inline constexpr size_t kMaxSpecNameBytes = 256;
 
 // Form tolerances: widths of the tolerance zone, mm (absent: not checked).
 struct FormTolerances {

@@ -164,5 +164,33 @@ TEST(DefectField, RejectsDefectsThatDoNotFitTheModel) {
   EXPECT_THAT(DefectField::Build(spec, box, &field).message(), HasSubstr("center_mm lies 20 mm from the face"));
 }
 
+TEST(DefectSpec, KeysGivenTwiceAreErrors) {
+  DefectSpec spec;
+  const std::string demo = testing::ReadFile(testing::FixturePath("demo/defects_bump.yaml"));
+  Status st = ParseDefectSpec(demo + "defects: []\n", "d.yaml", &spec);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
+  EXPECT_THAT(st.message(), HasSubstr("d.yaml: line 5: key 'defects' given twice (first on line 3)"));
+  std::string twice = demo;
+  twice.insert(twice.find("height_mm"), "height_mm: 0.5, ");
+  st = ParseDefectSpec(twice, "d.yaml", &spec);
+  EXPECT_THAT(st.message(), HasSubstr("key 'defects[0].height_mm' given twice"));
+}
+
+// Every ray evaluates each defect of its face: 20 000 entries made a simulation run for hours.
+TEST(DefectSpec, MoreDefectsThanTheLimitAreRefusedUpFront) {
+  const std::string demo = testing::ReadFile(testing::FixturePath("demo/defects_bump.yaml"));
+  const std::string entry = demo.substr(demo.find("  - {"));
+  std::string many = "defects:\n";
+  for (int k = 0; k <= kMaxDefects; ++k) many += entry;
+  DefectSpec spec;
+  Status st = ParseDefectSpec(many, "many.yaml", &spec);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
+  EXPECT_THAT(st.message(), HasSubstr("many.yaml: line 2: defects lists 1001 entries, more than the limit of 1000"));
+  EXPECT_TRUE(spec.defects.empty());
+  st = ParseDefectSpec(many, "many.yaml", &spec, /*max_defects=*/2000);
+  EXPECT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(spec.defects.size(), 1001u);
+}
+
 }  // namespace
 }  // namespace cadinspect

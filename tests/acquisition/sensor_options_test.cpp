@@ -138,5 +138,37 @@ TEST(SensorOptions, LoadNamesMissingFile) {
   EXPECT_THAT(st.message(), HasSubstr("none.yaml"));
 }
 
+// YAML keeps the first of two equal keys and drops the second in silence: refused instead.
+TEST(SensorOptions, AKeyGivenTwiceIsAnError) {
+  const std::string demo = testing::ReadFile(testing::FixturePath("demo/sensor.yaml"));
+  SensorOptions o;
+  Status st = Parse(demo + "standoff_mm: 90\n", &o);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
+  EXPECT_THAT(st.message(), HasSubstr("sensor.yaml: line 35: key 'standoff_mm' given twice (first on line 6)"));
+  const size_t views = demo.find("  - {rotation_deg: 90");
+  st = Parse(demo.substr(0, views) + "  - {rotation_deg: 90, rotation_deg: 45}\n", &o);
+  EXPECT_THAT(st.message(), HasSubstr("line 28: key 'views[2].rotation_deg' given twice"));
+}
+
+// Noise or speckle beyond the depth of field would write coordinates of any size (1e308 wrote
+// non-finite ones); such sensors are refused naming the key.
+TEST(SensorOptions, NoiseBeyondTheMeasuringRangeIsRefused) {
+  const std::string demo = testing::ReadFile(testing::FixturePath("demo/sensor.yaml"));
+  const std::pair<const char*, const char*> cases[] = {
+      {"range_sigma_mm: 0.025", "range_sigma_mm: 1e308"},
+      {"range_sigma_mm: 0.025", "range_sigma_mm: 80"},
+      {"speckle_max_mm: 5", "speckle_max_mm: 81"},
+      {"noise_incidence_exponent: 1", "noise_incidence_exponent: 50"},
+  };
+  for (const auto& [from, to] : cases) {
+    std::string yaml = demo;
+    yaml.replace(yaml.find(from), std::string(from).size(), to);
+    SensorOptions o;
+    const Status st = Parse(yaml, &o);
+    EXPECT_EQ(st.code(), StatusCode::kInvalidInput) << to;
+    EXPECT_THAT(st.message(), HasSubstr(std::string(to).substr(0, std::string(to).find(':')))) << st.message();
+  }
+}
+
 }  // namespace
 }  // namespace cadinspect

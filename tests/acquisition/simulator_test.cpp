@@ -74,7 +74,7 @@ TEST(SimulationOptions, DefaultOptionsAreValid) {
 
 TEST(Simulator, TerminationNamesRoundTrip) {
   using T = SimulationSummary::Termination;
-  for (T t : {T::kNotRun, T::kSuccess, T::kNoPoints, T::kInvalidInput, T::kCancelled}) {
+  for (T t : {T::kNotRun, T::kSuccess, T::kNoPoints, T::kInvalidInput, T::kCancelled, T::kOverLimit}) {
     T back;
     ASSERT_TRUE(FromString(ToString(t), &back));
     EXPECT_EQ(back, t);
@@ -429,6 +429,50 @@ TEST(Simulator, CancelStops) {
   EXPECT_EQ(s.termination, SimulationSummary::Termination::kCancelled);
   EXPECT_TRUE(scan.points.empty());
   EXPECT_FALSE(s.FullReport().empty());
+}
+
+// A sensor plan beyond the work limits is refused before a profile is laid out, naming the
+// sensor keys: profile_step_mm 1e-5 planned tens of millions of profiles (8 GB and growing),
+// 1e-9 overflowed the count to "0 profiles", scan_margin_mm 1e6 and points_per_profile 50000
+// ran for hours.
+TEST(Simulator, PlansBeyondTheLimitsAreRefusedNamingTheKeys) {
+  const CadModel box = MakeBoxModel(Eigen::Vector3d(20, 20, 20), 2);
+  struct Case {
+    double step_mm, margin_mm;
+    int points;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {1e-5, 5, 300, "6e+06 profiles (view 1 of 1: 2 pass(es) x 3e+06 profiles, profile_step_mm = 1e-05 over 30 mm"},
+      {1e-9, 5, 300, "raise profile_step_mm or lower scan_margin_mm"},
+      {0.5, 1e6, 300, "scan_margin_mm = 1e+06"},
+      {0.01, 5, 100000, "rays (view 1 of 1"},
+  };
+  for (const Case& c : cases) {
+    SimulationOptions o = TestOptions();
+    o.sensor.profile_step_mm = c.step_mm;
+    o.sensor.scan_margin_mm = c.margin_mm;
+    o.sensor.points_per_profile = c.points;
+    const Result r = Simulate(o, box);
+    EXPECT_EQ(r.summary.termination, SimulationSummary::Termination::kOverLimit) << c.expected;
+    EXPECT_THAT(r.summary.message, HasSubstr(c.expected));
+    EXPECT_THAT(r.summary.message, HasSubstr("more than ScanPlanLimits::max_"));
+    EXPECT_TRUE(r.scan.points.empty());
+  }
+  SimulationOptions o = TestOptions();  // the limits are options: a small one refuses the test scan
+  o.plan_limits.max_rays = 1000;
+  EXPECT_EQ(Simulate(o, box).summary.termination, SimulationSummary::Termination::kOverLimit);
+}
+
+TEST(Simulator, NoPointsSaysWhereTheRaysWent) {
+  const CadModel box = MakeBoxModel(Eigen::Vector3d(20, 20, 20), 2);
+  SimulationOptions o = TestOptions();
+  o.sensor.max_incidence_deg = 1e-3;  // nothing is met that square on
+  o.sensor.dropout_probability = 0.999999;
+  const Result r = Simulate(o, box);
+  EXPECT_EQ(r.summary.termination, SimulationSummary::Termination::kNoPoints);
+  EXPECT_THAT(r.summary.message, HasSubstr("(max_incidence_deg)"));
+  EXPECT_THAT(r.summary.message, HasSubstr("were dropped (dropout_probability)"));
 }
 
 }  // namespace

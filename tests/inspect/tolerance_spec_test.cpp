@@ -209,5 +209,43 @@ TEST(ToleranceSpec, LoadsFromAFile) {
   EXPECT_EQ(spec.name, "t.yaml");
 }
 
+// YAML keeps the first of two equal keys: `faces:` twice dropped the second list, `units`
+// twice with different values used the first. Both are refused.
+TEST(ToleranceSpec, KeysGivenTwiceAreErrors) {
+  const std::string demo = testing::ReadFile(testing::FixturePath("demo/tolerances.yaml"));
+  ToleranceSpec spec;
+  Status st = ParseToleranceSpec(demo + "units: in\n", "t.yaml", &spec);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(st.message(), HasSubstr("key 'units' given twice (first on line 4)"));
+  st = ParseToleranceSpec(demo + "faces:\n  - {id: 2, lower: -1, upper: 1}\n", "t.yaml", &spec);
+  EXPECT_THAT(st.message(), HasSubstr("key 'faces' given twice"));
+  st = ParseToleranceSpec("default: {lower: -0.1, upper: 0.1, lower: -5}\n", "t.yaml", &spec);
+  EXPECT_THAT(st.message(), HasSubstr("t.yaml: line 1: key 'default.lower' given twice"));
+}
+
+TEST(ToleranceSpec, NamesWithQuotesAndBackslashesRoundTrip) {
+  ToleranceSpec spec;
+  ASSERT_TRUE(ParseToleranceSpec("name: 'bracket \"rev\" B\\2\t'\nfaces:\n  - {name: 'a\"b', lower: -1, upper: 1}\n", "t.yaml", &spec).ok());
+  ToleranceSpec back;
+  const Status st = ParseToleranceSpec(ToleranceSpecToYaml(spec), "back.yaml", &back);
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_EQ(back.name, "bracket \"rev\" B\\2\t");
+  ASSERT_EQ(back.faces.size(), 1u);
+  EXPECT_EQ(back.faces[0].name, "a\"b");
+}
+
+// A 10 MB name reached the PDF writer as "libharu error 0x105B".
+TEST(ToleranceSpec, AHugeOrMultiLineNameIsRefused) {
+  ToleranceSpec spec;
+  Status st = ParseToleranceSpec("name: \"" + std::string(10 << 20, 'n') + "\"\n", "t.yaml", &spec);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(st.message(), HasSubstr("t.yaml: line 1: name is 10485760 bytes long, at most 256"));
+  st = ParseToleranceSpec("name: \"two\\nlines\"\n", "t.yaml", &spec);
+  EXPECT_THAT(st.message(), HasSubstr("name must be one line"));
+  st = ParseToleranceSpec("faces:\n  - {name: \"" + std::string(300, 'f') + "\", lower: -1, upper: 1}\n", "t.yaml", &spec);
+  EXPECT_THAT(st.message(), HasSubstr("faces[0].name is 300 bytes long"));
+  EXPECT_TRUE(ParseToleranceSpec("name: \"" + std::string(kMaxSpecNameBytes, 'n') + "\"\n", "t.yaml", &spec).ok());
+}
+
 }  // namespace
 }  // namespace cadinspect
