@@ -7,8 +7,9 @@
 
 #include "common/atomic_file.h"
 #include "common/file_read.h"
-#include "common/text_parse.h"
+#include "common/json_text.h"
 #include "common/number_format.h"
+#include "common/text_parse.h"
 
 namespace cadinspect {
 namespace {
@@ -190,7 +191,7 @@ Status WriteScanTruth(const std::string& json_path, const ScanTruth& truth) {
   csv.stream() << CsvText(truth);
   AtomicFile json(json_path);
   if (!json.is_open()) return Status::InvalidInput(json_path + ": cannot create file");
-  json.stream() << j.dump(2) << "\n";
+  json.stream() << DumpJson(j, 2) << "\n";
   Status st = csv.Commit();
   if (!st.ok()) return st;
   st = json.Commit();

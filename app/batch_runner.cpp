@@ -7,7 +7,9 @@
 
 #include "cad/model_cache.h"
 #include "common/logging.h"
+#include "common/staged_directory.h"
 #include "inspect/inspection_files.h"
+#include "reports/result_files.h"
 
 namespace cadinspect {
 
@@ -74,9 +76,13 @@ PartOutcome BatchRunner::Run(const ManifestRow& row) {
   if (Status s = RunInspectionOnModel(files, options, *model, &result, &summary); !s.ok()) return finish(s);
   result.inputs.serial = row.serial;
   out.verdict = result.verdict;
-  if (Status s = WriteInspectionOutputs(out.out_dir, result, *model, options_.outputs, options_.verbose); !s.ok()) {
+  // As in `inspect`: the part's files appear all together or not at all.
+  std::unique_ptr<StagedDirectory> staged;
+  if (Status s = StagedDirectory::Open(out.out_dir, &staged); !s.ok()) return finish(s);
+  if (Status s = WriteInspectionOutputs(staged->path(), result, *model, options_.outputs, options_.verbose); !s.ok()) {
     return finish(s);
   }
+  if (Status s = staged->Commit({kResultJsonName}); !s.ok()) return finish(s);
   if (store_) {
     if (Status s = StoreInspection(store_, result, row.serial, out.out_dir, &out.stored); !s.ok()) return finish(s);
   }

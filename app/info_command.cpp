@@ -29,6 +29,7 @@
 #include "cad/mesh_faces.h"
 #include "cad/mesh_io.h"
 #include "common/file_read.h"
+#include "common/json_text.h"
 #include "common/text_parse.h"
 
 namespace cadinspect {
@@ -186,7 +187,7 @@ void PrintText(const Json& j) {
     } else if (value.is_null()) {
       text = "none";
     } else {
-      text = value.dump();
+      text = DumpJson(value);
     }
     std::printf("%-22s %s\n", (key + ":").c_str(), text.c_str());
   }
@@ -242,7 +243,7 @@ int RunInfoCommand(const std::vector<std::string>& args) {
     return ExitCodeFor(status);
   }
   if (json) {
-    std::cout << out.dump(2) << "\n";
+    std::cout << DumpJson(out, 2) << "\n";
   } else {
     PrintText(out);
   }

@@ -3,8 +3,9 @@
 // docs/result_schema.md) and, unless --report leaves pdf out, DIR/report.pdf with its images
 // and histograms.csv (reports/pdf_report.h);
 // prints the per-face table and the verdict; exits with the verdict code 0 / 10 / 20 / 30
-// (2 usage or tolerance-spec error, 3 unreadable input, 4 internal error). With --serial the
-// inspection is also stored in the history database (history/history_store.h).
+// (2 usage or tolerance-spec error, or --out in use by another run; 3 unreadable input, 4
+// internal error). The files appear in DIR all together or, when anything fails, not at all.
+// With --serial the inspection is also stored in the history database (history/history_store.h).
 //
 // The tolerance file is checked against the CAD model before the scan is read: a bad spec
 // runs nothing. Dates: SOURCE_DATE_EPOCH (seconds, UTC) when set, so that two runs on the
@@ -23,6 +24,7 @@
 #include "app/inspection_outputs.h"
 #include "cad/model_cache.h"
 #include "common/logging.h"
+#include "common/staged_directory.h"
 #include "history/history_store.h"
 #include "inspect/inspection.h"
 #include "inspect/inspection_files.h"
@@ -88,6 +90,10 @@ int RunInspectCommand(const std::vector<std::string>& args) {
   if (std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir)) {
     return FailCommand(kName, Status::InvalidArgument("--out " + out_dir + ": exists and is not a directory"));
   }
+  // Every result file is written into a staging directory and moved into --out only when all
+  // are complete; the lock refuses a second run into the same --out at once.
+  std::unique_ptr<StagedDirectory> staged;
+  if (Status st = StagedDirectory::Open(out_dir, &staged); !st.ok()) return FailCommand(kName, st);
   InspectionOptions options;
   options.registration.seed = seed;
   options.skip_registration = aligned;
@@ -106,7 +112,8 @@ int RunInspectCommand(const std::vector<std::string>& args) {
   result.inputs.serial = serial;
   const double read_seconds = result.times.read_seconds;
   double write_seconds = 0.0;
-  if (!(st = WriteInspectionOutputs(out_dir, result, model, outputs, verbose, &write_seconds)).ok()) return FailCommand(kName, st);
+  if (!(st = WriteInspectionOutputs(staged->path(), result, model, outputs, verbose, &write_seconds)).ok()) return FailCommand(kName, st);
+  if (!(st = staged->Commit({kResultJsonName})).ok()) return FailCommand(kName, st);
   std::string stored;
   if (store && !(st = StoreInspection(store.get(), result, serial, out_dir, &stored)).ok()) return FailCommand(kName, st);
 

@@ -3,6 +3,7 @@ cadinspect_add_library(NAME common
     atomic_file.cpp
     binary_scalars.cpp
     file_read.cpp
+    json_text.cpp
     knn_index.cpp
     logging.cpp
     memory_tuning.cpp
@@ -12,9 +13,10 @@ cadinspect_add_library(NAME common
     rigid_transform.cpp
     rng.cpp
     spatial_order.cpp
+    staged_directory.cpp
     status.cpp
     text_parse.cpp
     units.cpp
-  PUBLIC_DEPS Eigen3::Eigen Threads::Threads
+  PUBLIC_DEPS Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE_DEPS nanoflann::nanoflann TBB::tbb)
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)

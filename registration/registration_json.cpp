@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/json_text.h"
 
 namespace cadinspect {
 namespace {
@@ -141,7 +142,7 @@ Status WriteRegistrationJson(const std::string& path, const SceneRegistrationSum
 Status WriteRegistrationJson(const std::string& path, const RegistrationSummary& summary) {
   nlohmann::json j;
   ToJson(summary, &j);
-  return WriteFileAtomically(path, j.dump(2) + "\n");
+  return WriteFileAtomically(path, DumpJson(j, 2) + "\n");
 }
 
 Status ReadRegistrationJson(const std::string& path, RigidTransform* cad_from_scan, bool* reliable) {

@@ -9,8 +9,10 @@
 
 #include "common/atomic_file.h"
 #include "common/file_read.h"
-#include "common/text_parse.h"
+#include "common/json_text.h"
+#include "common/logging.h"
 #include "common/number_format.h"
+#include "common/text_parse.h"
 #include "reports/qif_results.h"
 #include "registration/registration_json.h"
 
@@ -49,9 +51,10 @@ void AppendInt(std::string* out, int64_t v) {
   out->append(buf, std::to_chars(buf, buf + sizeof(buf), v).ptr);
 }
 
-// Serialises any nlohmann json with floats as %.12g (null when not finite) and fixed key order.
+// Serialises any nlohmann json with floats as %.12g (null when not finite) and fixed key order;
+// texts through DumpJson (*replaced set when one was not UTF-8).
 template <class J>
-void WriteJson(const J& j, int depth, std::string* out) {
+void WriteJson(const J& j, int depth, std::string* out, bool* replaced) {
   const std::string pad(2 * (depth + 1), ' '), close_pad(2 * depth, ' ');
   if (j.is_object()) {
     if (j.empty()) return out->append("{}"), void();
@@ -60,8 +63,8 @@ void WriteJson(const J& j, int depth, std::string* out) {
     for (auto it = j.begin(); it != j.end(); ++it) {
       if (!first) out->append(",\n");
       first = false;
-      out->append(pad).append(nlohmann::json(it.key()).dump()).append(": ");
-      WriteJson(it.value(), depth + 1, out);
+      out->append(pad).append(DumpJson(nlohmann::json(it.key()), -1, replaced)).append(": ");
+      WriteJson(it.value(), depth + 1, out, replaced);
     }
     out->append("\n").append(close_pad).append("}");
   } else if (j.is_array()) {
@@ -71,7 +74,7 @@ void WriteJson(const J& j, int depth, std::string* out) {
     for (size_t i = 0; i < j.size(); ++i) {
       if (i) out->append(flat ? ", " : ",\n");
       if (!flat) out->append(pad);
-      WriteJson(j[i], depth + 1, out);
+      WriteJson(j[i], depth + 1, out, replaced);
     }
     if (!flat) out->append("\n").append(close_pad);
     out->append("]");
@@ -80,7 +83,7 @@ void WriteJson(const J& j, int depth, std::string* out) {
     if (std::isfinite(v)) AppendNumber(out, v, std::chars_format::general, 12);
     else out->append("null");
   } else {
-    out->append(j.dump());
+    out->append(DumpJson(j, -1, replaced));
   }
 }
 
@@ -382,7 +385,8 @@ std::string ResultJsonText(const InspectionResult& result) {
   if (!in.serial.empty()) j["inputs"]["serial"] = in.serial;
   nlohmann::json reg;
   ToJson(result.registration, &reg);
-  j["registration"] = Json::parse(reg.dump());
+  bool replaced = false;
+  j["registration"] = Json::parse(DumpJson(reg, -1, &replaced));
   const SegmentationSummary& seg = result.segmentation;
   Json sj{{"termination", ToString(seg.termination)}, {"message", seg.message}};
   for (const SegField& f : kSegCounts) sj[f.key] = seg.*f.member;
@@ -396,7 +400,11 @@ std::string ResultJsonText(const InspectionResult& result) {
   for (const FaceResult& f : result.faces) faces.push_back(FaceJson(f));
   j["faces"] = faces;
   std::string out;
-  WriteJson(j, 0, &out);
+  WriteJson(j, 0, &out, &replaced);
+  if (replaced) {
+    CI_LOG(kWarning) << kResultJsonName << ": some text (a file name, a CAD face or tolerance name) is not UTF-8; "
+                                           "its invalid bytes are written as U+FFFD";
+  }
   return out + "\n";
 }
 

@@ -87,5 +87,51 @@ TEST(InspectCommand, UsageAndInputErrors) {
   EXPECT_THAT(r.err, HasSubstr("none.yaml"));
 }
 
+// A tolerance name in Latin-1 (not UTF-8) still gives a complete result: result.json carries
+// U+FFFD for the byte JSON cannot hold, and says so.
+TEST(InspectCommand, TextThatIsNotUtf8StillGivesAResult) {
+  if (!fs::exists(Demo("scan_nominal.ply"))) GTEST_SKIP() << "fixtures/demo/regenerate.sh has not been run";
+  const std::string dir = OutputDir();
+  std::string yaml = testing::ReadFile(Demo("tolerances.yaml"));
+  const size_t name = yaml.find("name: \"demo part rev A\"");
+  ASSERT_NE(name, std::string::npos);
+  yaml.replace(name, 23, "name: \"pi\xe8" "ce rev B\"");
+  std::ofstream(dir + "/tol.yaml", std::ios::binary) << yaml;
+  const auto r = Inspect(Demo("scan_nominal.ply"), dir + "/tol.yaml", dir + "/out", "--report csv,json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("not UTF-8"));
+  const nlohmann::json j = nlohmann::json::parse(testing::ReadFile(dir + "/out/result.json"));
+  EXPECT_EQ(j.at("inputs").at("spec_name"), "pi\xef\xbf\xbd" "ce rev B");
+}
+
+// A write that fails half way (here the file-size limit of the process, as a full disk would)
+// leaves no result file at all: the files are staged and moved into --out only when complete.
+TEST(InspectCommand, AFailedWriteLeavesNoResultFiles) {
+  if (!fs::exists(Demo("scan_nominal.ply"))) GTEST_SKIP() << "fixtures/demo/regenerate.sh has not been run";
+  const std::string dir = OutputDir();
+  // SIGXFSZ ignored, so that a write beyond 64 KiB fails with EFBIG instead of killing the process.
+  const auto r = testing::RunCommand("trap '' XFSZ; ulimit -f 64; SOURCE_DATE_EPOCH=1765530000 " +
+                                     testing::CadinspectBinary() + " inspect --cad " + Demo("demo_part.igs") +
+                                     " --scan " + Demo("scan_nominal.ply") + " --tolerances " + Demo("tolerances.yaml") +
+                                     " --out " + dir + "/out --report csv,json");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(".csv"));
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  for (const auto& e : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+TEST(InspectCommand, ASecondRunIntoTheSameOutIsRefused) {
+  const std::string dir = OutputDir();
+  // The first run holds the lock of --out (as StagedDirectory does): flock(1) keeps it while
+  // the second run starts.
+  const std::string lock = dir + "/.out.lock";
+  const auto r = testing::RunCommand("flock " + lock + " sh -c '" + testing::CadinspectBinary() + " inspect --cad " +
+                                     Demo("demo_part.igs") + " --scan " + Demo("scan_nominal.ply") + " --tolerances " +
+                                     Demo("tolerances.yaml") + " --out " + dir + "/out'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(dir + "/out: another run"));
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
 }  // namespace
 }  // namespace cadinspect
