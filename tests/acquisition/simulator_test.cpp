@@ -431,6 +431,15 @@ TEST(Simulator, CancelStops) {
   EXPECT_FALSE(s.FullReport().empty());
 }
 
+TEST(ScanPlanLimits, DefaultOptionsAreValid) {
+  std::string error;
+  EXPECT_TRUE(ScanPlanLimits().Check(&error)) << error;
+  ScanPlanLimits bad;
+  bad.max_profiles = int64_t{1} << 40;  // beyond the int profile index of a ProfileJob
+  EXPECT_FALSE(bad.Check(&error));
+  EXPECT_THAT(error, HasSubstr("ScanPlanLimits::max_profiles = 1099511627776, must be in [1, 2^31 - 1]"));
+}
+
 // A sensor plan beyond the work limits is refused before a profile is laid out, naming the
 // sensor keys: profile_step_mm 1e-5 planned tens of millions of profiles (8 GB and growing),
 // 1e-9 overflowed the count to "0 profiles", scan_margin_mm 1e6 and points_per_profile 50000
