@@ -19,9 +19,11 @@ struct CadReadIsolationOptions {
   // with OpenCASCADE's signal handlers installed while it reads (an access violation on the
   // reading thread becomes an error; a crash on another thread or a hang is not caught).
   bool child_process = true;
-  // Time limit of the child, seconds: base_seconds + seconds_per_mb * (file size in MiB); the
-  // environment variable CADINSPECT_CAD_TIME_LIMIT=SECONDS replaces it (0: no limit). >= 0.
+  // The child's time limit is base_seconds + seconds_per_mb * (file size in MiB); the
+  // environment variable CADINSPECT_CAD_TIME_LIMIT=SECONDS replaces it (0: no limit).
+  // Seconds any file gets, >= 0 (NIST CTC-02, 1.1 MiB, reads in ~1.5 s on an idle core).
   double base_seconds = 60.0;
+  // Seconds per MiB of the file on top, >= 0.
   double seconds_per_mb = 30.0;
   // The child executable; "": $CADINSPECT_CAD_READER, else cadinspect-read-cad next to the
   // running executable. When it does not exist the file is read in this process (a warning).
