@@ -19,6 +19,7 @@ endif()
 option(CADINSPECT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CADINSPECT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(CADINSPECT_BUILD_GUI "Build the Qt/VTK viewer when Qt 5 and VTK 9 are found" ON)
+option(CADINSPECT_FUZZ "Sanitizer build (clang): the libFuzzer targets of fuzz/ and the reader tests, nothing else" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CadinspectTargets)
@@ -27,6 +28,25 @@ include(CadinspectDependencies)
 # Where tests find fixtures and the shared real data.
 set(CADINSPECT_FIXTURE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set(CADINSPECT_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared)
+
+if(CADINSPECT_FUZZ)
+  # The second build directory of ./dev.sh test (fuzz/README.md): AddressSanitizer and UBSan
+  # on every file, libFuzzer's coverage instrumentation, and only the modules the readers and
+  # spec parsers live in.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CADINSPECT_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(common)
+  add_subdirectory(cad)
+  add_subdirectory(acquisition)
+  enable_testing()
+  add_subdirectory(tests)  # the test support library; fuzz/ picks the tests
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 # Modules, lowest first; each depends only on those above it in this list.
 add_subdirectory(common)

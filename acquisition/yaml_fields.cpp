@@ -38,7 +38,12 @@ Status Error(const std::string& source, const YAML::Node& node, const std::strin
 
 Status LoadText(const std::string& text, const std::string& source, YAML::Node* root) {
   try {
-    *root = YAML::Load(text);
+    // Every document: YAML::Load would read the first and ignore the rest of the file.
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      return Error(source, documents[1], "a second YAML document ('---'): a spec file holds one");
+    }
+    *root = documents.empty() ? YAML::Node() : documents[0];
   } catch (const YAML::Exception& e) {
     return Status::InvalidInput(source + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

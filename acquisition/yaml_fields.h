@@ -29,7 +29,7 @@ struct Range {
 std::string FieldError(const std::string& field, double value, const Range& range);
 // kInvalidInput "source: line N: what" (line of node when it has one).
 Status Error(const std::string& source, const YAML::Node& node, const std::string& what);
-// kInvalidInput for a YAML syntax error while loading text.
+// kInvalidInput for a YAML syntax error while loading text, or for a second document in it.
 Status LoadText(const std::string& text, const std::string& source, YAML::Node* root);
 // A number.
 Status ReadDouble(const std::string& source, const std::string& key, const YAML::Node& node,

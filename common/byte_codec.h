@@ -74,7 +74,7 @@ class ByteReader {
     }
     Take(n * sizeof(T));
     std::vector<T> values(n);
-    std::memcpy(static_cast<void*>(values.data()), bytes_.data() + pos_ - n * sizeof(T), n * sizeof(T));
+    if (n > 0) std::memcpy(static_cast<void*>(values.data()), bytes_.data() + pos_ - n * sizeof(T), n * sizeof(T));
     return values;
   }
   // The bytes not read yet.

@@ -2,6 +2,9 @@ add_library(cadinspect_testing STATIC testing/testing.cpp testing/servers.cpp te
 add_library(cadinspect::testing ALIAS cadinspect_testing)
 target_include_directories(cadinspect_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cadinspect_testing PUBLIC cadinspect::common GTest::gtest GTest::gmock)
+if(CADINSPECT_FUZZ)
+  return()  # the sanitizer build declares its own selection of these tests (fuzz/CMakeLists.txt)
+endif()
 
 add_subdirectory(common)
 add_subdirectory(cad)

@@ -1,6 +1,7 @@
-// make_demo_part: builds the CADInspect demo part with OpenCASCADE and writes it as IGES.
+// make_demo_part: builds the CADInspect demo part with OpenCASCADE and writes it as IGES (and
+// as STEP AP214 when a second file is named: the seed of the STEP fuzz target).
 //
-//   make_demo_part OUT.igs
+//   make_demo_part OUT.igs [OUT.stp]
 //
 // The part (mm): an 80 x 60 x 20 block (x in [-40, 40], y in [-30, 30], z in [0, 20]) with its
 // four vertical edges filleted (R 6), a cylindrical boss (R 8, top at z = 30) at (-20, 12), a
@@ -11,6 +12,7 @@
 // After writing, the file is read back and its faces are listed on stdout in reader order
 // (TopExp_Explorer order: the CadModel face ids), which defects_*.yaml refer to.
 
+#include <APIHeaderSection_MakeHeader.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
@@ -32,7 +34,9 @@
 #include <IGESData_GlobalSection.hxx>
 #include <IGESData_IGESModel.hxx>
 #include <Interface_Static.hxx>
+#include <STEPControl_Writer.hxx>
 #include <ShapeUpgrade_UnifySameDomain.hxx>
+#include <StepData_StepModel.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_Array2OfReal.hxx>
 #include <TCollection_HAsciiString.hxx>
@@ -132,8 +136,42 @@ void ListFaces(const TopoDS_Shape& shape) {
   }
 }
 
-int Run(const std::string& out) {
+// Moves the temporary a writer filled (written: its result) onto out; 0 or an exit code.
+int Commit(bool written, const std::string& temp, const std::string& out) {
+  if (!written) {
+    std::fprintf(stderr, "make_demo_part: %s: cannot write\n", temp.c_str());
+    std::remove(temp.c_str());
+    return 3;
+  }
+  const cadinspect::Status st = cadinspect::CommitTemporary(temp, out);
+  if (!st.ok()) {
+    std::fprintf(stderr, "make_demo_part: %s\n", st.message().c_str());
+    return 3;
+  }
+  return 0;
+}
+
+// The part as STEP AP214 with a fixed header date, so that the file is reproducible.
+int WriteStep(const TopoDS_Shape& part, const std::string& out) {
+  STEPControl_Writer writer;
+  Interface_Static::SetCVal("write.step.unit", "MM");
+  if (writer.Transfer(part, STEPControl_AsIs) != IFSelect_RetDone) {
+    std::fprintf(stderr, "make_demo_part: the STEP writer refused the shape\n");
+    return 4;
+  }
+  APIHeaderSection_MakeHeader header(writer.Model());
+  header.SetTimeStamp(new TCollection_HAsciiString("2026-01-01T00:00:00"));
+  header.SetName(new TCollection_HAsciiString("demo_part"));
+  header.SetAuthorValue(1, new TCollection_HAsciiString("CADInspect make_demo_part"));
+  const std::string temp = cadinspect::TemporaryNameFor(out);
+  return Commit(writer.Write(temp.c_str()) == IFSelect_RetDone, temp, out);
+}
+
+int Run(const std::string& out, const std::string& step_out) {
   const TopoDS_Shape part = BuildPart();
+  if (!step_out.empty()) {
+    if (const int code = WriteStep(part, step_out); code != 0) return code;
+  }
   IGESControl_Controller::Init();
   Interface_Static::SetCVal("write.iges.unit", "MM");
   Interface_Static::SetIVal("write.iges.brep.mode", 1);
@@ -149,16 +187,7 @@ int Run(const std::string& out) {
   header.SetAuthorName(new TCollection_HAsciiString("CADInspect make_demo_part"));
   writer.Model()->SetGlobalSection(header);
   const std::string temp = cadinspect::TemporaryNameFor(out);
-  if (!writer.Write(temp.c_str())) {
-    std::fprintf(stderr, "make_demo_part: %s: cannot write\n", temp.c_str());
-    std::remove(temp.c_str());
-    return 3;
-  }
-  const cadinspect::Status st = cadinspect::CommitTemporary(temp, out);
-  if (!st.ok()) {
-    std::fprintf(stderr, "make_demo_part: %s\n", st.message().c_str());
-    return 3;
-  }
+  if (const int code = Commit(writer.Write(temp.c_str()), temp, out); code != 0) return code;
   IGESControl_Reader reader;
   if (reader.ReadFile(out.c_str()) != IFSelect_RetDone || reader.TransferRoots() == 0) {
     std::fprintf(stderr, "make_demo_part: %s: cannot read back\n", out.c_str());
@@ -173,12 +202,12 @@ int Run(const std::string& out) {
 
 int main(int argc, char** argv) {
   cadinspect::TuneProcessMemory();
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: make_demo_part OUT.igs\n");
+  if (argc != 2 && argc != 3) {
+    std::fprintf(stderr, "usage: make_demo_part OUT.igs [OUT.stp]\n");
     return 2;
   }
   try {
-    return Run(argv[1]);
+    return Run(argv[1], argc == 3 ? argv[2] : "");
   } catch (const Standard_Failure& e) {
     std::fprintf(stderr, "make_demo_part: OpenCASCADE failure: %s\n", e.GetMessageString());
     return 4;

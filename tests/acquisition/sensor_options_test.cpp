@@ -150,6 +150,13 @@ TEST(SensorOptions, AKeyGivenTwiceIsAnError) {
   EXPECT_THAT(st.message(), HasSubstr("line 28: key 'views[2].rotation_deg' given twice"));
 }
 
+TEST(SensorOptions, ASecondDocumentIsAnError) {
+  SensorOptions o;
+  const Status st = Parse("standoff_mm: 150\n---\nstandoff_mm: 90\n", &o);
+  EXPECT_EQ(st.code(), StatusCode::kInvalidInput);
+  EXPECT_THAT(st.message(), HasSubstr("sensor.yaml: line 3: a second YAML document"));
+}
+
 // Noise or speckle beyond the depth of field would write coordinates of any size (1e308 wrote
 // non-finite ones); such sensors are refused naming the key.
 TEST(SensorOptions, NoiseBeyondTheMeasuringRangeIsRefused) {
