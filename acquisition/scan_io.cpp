@@ -74,20 +74,21 @@ ScanBuilder::Target ScanBuilder::Add(const std::string& name) {
   }
   if (have_[role]) return {};
   have_[role] = true;
-  // The arrays are left uninitialised here (Eigen vectors have a no-op constructor): the
-  // decoder writes every value once; Finish() zeroes any component of a triple the file did
-  // not have.
-  auto allocate = [&](std::vector<Eigen::Vector3d>* v) {
+  // Component k of the array's first triple, none when there are no rows (no null + k). The
+  // array is left uninitialised (Eigen vectors have a no-op constructor): the decoder writes
+  // every value once; Finish() zeroes any component of a triple the file did not have.
+  auto allocate = [&](std::vector<Eigen::Vector3d>* v, int k) -> double* {
+    if (n_ == 0) return nullptr;
     if (v->empty()) v->resize(n_);
-    return v->data()->data();
+    return v->data()->data() + k;
   };
-  if (role < 3) return {allocate(&scan_->points) + role, 3, scale_};
-  if (role < 6) return {allocate(&scan_->normals) + (role - 3), 3, 1.0};
+  if (role < 3) return {allocate(&scan_->points, role), 3, scale_};
+  if (role < 6) return {allocate(&scan_->normals, role - 3), 3, 1.0};
   if (role == 6) {
     intensity_.assign(n_, 0.0);
     return {intensity_.data(), 1, 1.0};
   }
-  return {allocate(&scan_->sensor_origins) + (role - 7), 3, scale_};
+  return {allocate(&scan_->sensor_origins, role - 7), 3, scale_};
 }
 
 void ScanBuilder::Truncate(size_t n) {

@@ -1,9 +1,11 @@
 #include "acquisition/yaml_fields.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace cadinspect::yaml_fields {
 
@@ -36,14 +38,54 @@ Status Error(const std::string& source, const YAML::Node& node, const std::strin
   return Status::InvalidInput(s.str());
 }
 
+namespace {
+
+// Records where each document of a YAML stream starts (the mark of its root node) and nothing
+// else. Used to count documents with a bound: yaml-cpp 0.7's LoadAll never returns on some
+// malformed streams (a stray ',' parses as empty documents without end).
+class DocumentRoots : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> roots;
+  void OnDocumentStart(const YAML::Mark&) override { expect_root_ = true; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { Node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string&) override {
+    Node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void Node(const YAML::Mark& mark) {
+    if (expect_root_) roots.push_back(mark);
+    expect_root_ = false;
+  }
+  bool expect_root_ = false;
+};
+
+}  // namespace
+
 Status LoadText(const std::string& text, const std::string& source, YAML::Node* root) {
   try {
-    // Every document: YAML::Load would read the first and ignore the rest of the file.
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    if (documents.size() > 1) {
-      return Error(source, documents[1], "a second YAML document ('---'): a spec file holds one");
+    // A spec file holds one document: YAML::Load alone would read the first and ignore the
+    // rest, so the documents are counted first, at most two.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentRoots documents;
+    for (int i = 0; i < 2 && parser.HandleNextDocument(documents); ++i) {
     }
-    *root = documents.empty() ? YAML::Node() : documents[0];
+    if (documents.roots.size() > 1) {
+      return Status::InvalidInput(source + ": line " + std::to_string(documents.roots[1].line + 1) +
+                                  ": a second YAML document begins here ('---', or text that is not valid YAML): a spec file holds one");
+    }
+    *root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     return Status::InvalidInput(source + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

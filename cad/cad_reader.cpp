@@ -217,7 +217,9 @@ Status ReadCadModel(const std::string& path, const CadReadOptions& options, CadM
       s.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return Status::Ok();
     }
-    if (!why.empty()) CI_LOG(kWarning) << "CAD model cache: " << why << ": reading " << path << " again";
+    if (!why.empty()) {
+      CI_LOG(kWarning) << "CAD model cache: " << why << ": reading " << path << " again";
+    }
   }
   Status status;
   switch (DetectKind(path)) {
@@ -231,9 +233,10 @@ Status ReadCadModel(const std::string& path, const CadReadOptions& options, CadM
       return Status::InvalidInput(s.message);
   }
   if (status.ok() && cached) {
-    if (Status saved = SaveCachedCadModel(options.cache_dir, key, *model, s); !saved.ok())
+    if (Status saved = SaveCachedCadModel(options.cache_dir, key, *model, s); !saved.ok()) {
       CI_LOG(kWarning) << "CAD model cache: " << saved.message() << " (the model is read from " << path
                        << " every time)";
+    }
   }
   return status;
 }

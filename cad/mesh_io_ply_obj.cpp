@@ -41,6 +41,10 @@ Status ReadPlyMesh(const std::string& path, std::string_view file, double mm, Me
     return Status::InvalidInput(path + ": line " + std::to_string(face.header_line) +
                                 ": element 'face' has no list property vertex_indices");
   }
+  if (vertex.count == 0) {
+    return Status::InvalidInput(path + ": line " + std::to_string(vertex.header_line) +
+                                ": element 'vertex' is empty, but the faces need vertices");
+  }
   // Counts were checked against the file size by ParsePlyHeader, so these allocations are bounded.
   mesh->vertices.resize(vertex.count);  // uninitialised (Eigen): the decoder writes them
   std::vector<PlyBodyReader::Column> vertex_columns = {

@@ -62,6 +62,17 @@ TEST(ScanIoHostile, BinaryPlyWithDataBeyondItsCounts) {
   ExpectRefused(Write("four.ply", Edit(ply, "element vertex 5", "element vertex 4")), "bytes of data follow element 'vertex'");
 }
 
+// No points at all (count 0, no data): an empty scan, its fields decoded into nothing (a
+// sanitizer finding: the decoder was pointed at an offset from a null array).
+TEST(ScanIoHostile, PlyWithoutPointsReadsEmpty) {
+  const std::string ply = Fixture("cloud_binary_be.ply");
+  const std::string header = ply.substr(0, ply.find("end_header\n") + 11);
+  Scan scan;
+  const Status s = ReadScan(Write("none.ply", Edit(header, "element vertex 5", "element vertex 0")), ScanReadOptions(), &scan, nullptr);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  EXPECT_EQ(scan.size(), 0u);
+}
+
 TEST(ScanIoHostile, PlyHeaderRepeats) {
   const std::string ply = Fixture("cloud_binary_be.ply");
   ExpectRefused(Write("twice.ply", Edit(ply, "property float y\n", "property float x\n")),

@@ -150,6 +150,17 @@ TEST(SensorOptions, AKeyGivenTwiceIsAnError) {
   EXPECT_THAT(st.message(), HasSubstr("line 28: key 'views[2].rotation_deg' given twice"));
 }
 
+// A stray ',' parses in yaml-cpp 0.7 as an endless run of empty documents (its LoadAll never
+// returned): the file is refused, and the read ends.
+TEST(SensorOptions, AStrayCommaIsRefusedNotEndless) {
+  SensorOptions o;
+  for (const char* text : {",\n", "standoff_mm: 150\n,\n", "  ,ron: ]}\n"}) {
+    const Status st = Parse(text, &o);
+    EXPECT_EQ(st.code(), StatusCode::kInvalidInput) << text;
+    EXPECT_THAT(st.message(), HasSubstr("sensor.yaml: line ")) << text;
+  }
+}
+
 TEST(SensorOptions, ASecondDocumentIsAnError) {
   SensorOptions o;
   const Status st = Parse("standoff_mm: 150\n---\nstandoff_mm: 90\n", &o);

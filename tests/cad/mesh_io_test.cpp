@@ -197,6 +197,16 @@ TEST(MeshIoBadInput, PlyCountsIndicesAndMissingFaces) {
   EXPECT_THAT(ReadError(dir + "/cloud.ply").message(), HasSubstr("no faces"));
 }
 
+// A vertex count edited to 0 with faces after it: refused at the count, before any face index
+// is decoded (a sanitizer finding: the decoder was pointed at the empty vertex array).
+TEST(MeshIoBadInput, PlyWithoutVerticesIsRefused) {
+  const std::string dir = testing::MakeTempDir();
+  std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_faces_ascii.ply"));
+  cube.replace(cube.find("element vertex 8"), 16, "element vertex 0");
+  WriteBytes(dir + "/empty.ply", cube);
+  EXPECT_THAT(ReadError(dir + "/empty.ply").message(), HasSubstr("empty.ply: line 4: element 'vertex' is empty"));
+}
+
 // A face count edited down (or data appended) leaves faces the header does not declare: refused,
 // not read as a smaller mesh.
 TEST(MeshIoBadInput, PlyDataBeyondItsCountsIsRefused) {
