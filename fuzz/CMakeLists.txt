@@ -63,8 +63,7 @@ cadinspect_add_test(common ply_format_test SOURCES ${PROJECT_SOURCE_DIR}/tests/c
 cadinspect_add_test(common json_text_test SOURCES ${PROJECT_SOURCE_DIR}/tests/common/json_text_test.cpp)
 cadinspect_add_test(common staged_directory_test SOURCES ${PROJECT_SOURCE_DIR}/tests/common/staged_directory_test.cpp)
 cadinspect_add_test(cad mesh_io_test SOURCES ${PROJECT_SOURCE_DIR}/tests/cad/mesh_io_test.cpp DEPS cadinspect::cad)
-cadinspect_add_test(cad model_cache_test SOURCES ${PROJECT_SOURCE_DIR}/tests/cad/model_cache_test.cpp DEPS cadinspect::cad)
-foreach(test cad_file_check_test cad_read_child_test cad_reader_test occt_reader_test)
+foreach(test cad_file_check_test cad_read_child_test cad_reader_test model_cache_test occt_reader_test)
   cadinspect_add_test(cad ${test} SOURCES ${PROJECT_SOURCE_DIR}/tests/cad/${test}.cpp
     ${PROJECT_SOURCE_DIR}/tests/cad/occt_test_shapes.cpp DEPS cadinspect::cad cadinspect_occt)
 endforeach()
