@@ -1,3 +1,9 @@
+# The sanitizer build keeps AddressSanitizer's allocator: memory tuning replaces operator new.
+if(CADINSPECT_FUZZ)
+  set(memory_tuning memory_tuning_none.cpp)
+else()
+  set(memory_tuning memory_tuning.cpp)
+endif()
 cadinspect_add_library(NAME common
   SOURCES
     atomic_file.cpp
@@ -6,7 +12,7 @@ cadinspect_add_library(NAME common
     json_text.cpp
     knn_index.cpp
     logging.cpp
-    memory_tuning.cpp
+    ${memory_tuning}
     number_format.cpp
     ply_format.cpp
     progress.cpp

@@ -36,11 +36,11 @@ function(cadinspect_add_fuzzer name)
   set_tests_properties(fuzz/${name} PROPERTIES LABELS fuzz)
 endfunction()
 
-cadinspect_add_fuzzer(scan_ply SOURCE fuzz_scan.cpp EXTENSION .ply DEPS cadinspect::acquisition DICT ply.dict
+cadinspect_add_fuzzer(scan_ply SOURCE fuzz_scan.cpp EXTENSION .ply DEPS cadinspect::scan_io DICT ply.dict
   SEEDS scans/cloud_binary_be.ply meshes/cube_faces_ascii.ply)
-cadinspect_add_fuzzer(scan_pcd SOURCE fuzz_scan.cpp EXTENSION .pcd DEPS cadinspect::acquisition DICT pcd.dict
+cadinspect_add_fuzzer(scan_pcd SOURCE fuzz_scan.cpp EXTENSION .pcd DEPS cadinspect::scan_io DICT pcd.dict
   SEEDS scans/grid_organised.pcd)
-cadinspect_add_fuzzer(scan_xyz SOURCE fuzz_scan.cpp EXTENSION .xyz DEPS cadinspect::acquisition DICT xyz.dict
+cadinspect_add_fuzzer(scan_xyz SOURCE fuzz_scan.cpp EXTENSION .xyz DEPS cadinspect::scan_io DICT xyz.dict
   SEEDS scans/points_semicolon.csv scans/points_intensity.asc scans/points_normals_crlf.xyz)
 cadinspect_add_fuzzer(mesh_stl SOURCE fuzz_mesh.cpp EXTENSION .stl DEPS cadinspect::cad DICT stl.dict
   SEEDS meshes/cube_ascii.stl meshes/cube_binary.stl meshes/cube_ascii_crlf.stl)
@@ -58,16 +58,22 @@ cadinspect_add_fuzzer(cad_front_end SOURCE fuzz_cad_front_end.cpp DEPS cadinspec
   SEEDS demo/demo_part.igs demo/demo_part.stp)
 
 # The reader and spec unit tests under the same sanitizers (CTest names as in build/).
-cadinspect_add_test(common file_parse_test SOURCES ${PROJECT_SOURCE_DIR}/tests/common/file_parse_test.cpp)
-cadinspect_add_test(common ply_format_test SOURCES ${PROJECT_SOURCE_DIR}/tests/common/ply_format_test.cpp)
-cadinspect_add_test(common json_text_test SOURCES ${PROJECT_SOURCE_DIR}/tests/common/json_text_test.cpp)
-cadinspect_add_test(common staged_directory_test SOURCES ${PROJECT_SOURCE_DIR}/tests/common/staged_directory_test.cpp)
+foreach(test file_read_test text_parse_test binary_scalars_test ply_format_test json_text_test staged_directory_test)
+  cadinspect_add_test(common ${test} SOURCES ${PROJECT_SOURCE_DIR}/tests/common/${test}.cpp)
+endforeach()
 cadinspect_add_test(cad mesh_io_test SOURCES ${PROJECT_SOURCE_DIR}/tests/cad/mesh_io_test.cpp DEPS cadinspect::cad)
-foreach(test cad_file_check_test cad_read_child_test cad_reader_test model_cache_test occt_reader_test)
+foreach(test cad_file_check_test cad_read_child_test cad_reader_test model_cache_test)
   cadinspect_add_test(cad ${test} SOURCES ${PROJECT_SOURCE_DIR}/tests/cad/${test}.cpp
     ${PROJECT_SOURCE_DIR}/tests/cad/occt_test_shapes.cpp DEPS cadinspect::cad cadinspect_occt)
 endforeach()
-foreach(test scan_io_test scan_io_hostile_test sensor_options_test defect_spec_test truth_io_test)
+cadinspect_add_test(cad occt_reader_test SOURCES ${PROJECT_SOURCE_DIR}/tests/cad/occt_reader_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/cad/occt_model_checks.cpp ${PROJECT_SOURCE_DIR}/tests/cad/occt_test_shapes.cpp
+  DEPS cadinspect::cad cadinspect_occt)
+foreach(test scan_io_test scan_io_hostile_test truth_io_test)
+  cadinspect_add_test(acquisition ${test} SOURCES ${PROJECT_SOURCE_DIR}/tests/acquisition/${test}.cpp
+    DEPS cadinspect::scan_io)
+endforeach()
+foreach(test sensor_options_test defect_spec_test)
   cadinspect_add_test(acquisition ${test} SOURCES ${PROJECT_SOURCE_DIR}/tests/acquisition/${test}.cpp
     DEPS cadinspect::acquisition)
 endforeach()

@@ -27,13 +27,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ScanPlanLimits limits;
   limits.max_profiles = 20000;
   limits.max_rays = 2'000'000;
-  ScanPlan plan;
-  const Status planned = BuildScanPlan(sensor, box.mesh, RigidTransform(), limits, &plan);
-  if (!planned.ok()) {
-    if (planned.code() != StatusCode::kInvalidInput || !plan.jobs.empty()) fuzz::Broken("a refused plan: " + planned.ToString());
-  } else if (static_cast<int64_t>(plan.jobs.size()) > limits.max_profiles ||
-             static_cast<int64_t>(plan.jobs.size()) * plan.points_per_profile > limits.max_rays) {
-    fuzz::Broken("a plan beyond its limits: " + std::to_string(plan.jobs.size()) + " profiles");
+  const Status sized = CheckScanPlanSize(sensor, box.mesh, RigidTransform(), limits);
+  if (!sized.ok()) {
+    if (sized.code() != StatusCode::kInvalidInput) fuzz::Broken("a refused plan: " + sized.ToString());
+  } else {
+    // Without the models of sensor.objects: a sensor file naming some gets a refusal instead.
+    Status placed;
+    const ScanPlan plan = BuildScanPlan(sensor, box.mesh, RigidTransform(), {}, &placed);
+    if (placed.ok() && (static_cast<int64_t>(plan.jobs.size()) > limits.max_profiles ||
+                        static_cast<int64_t>(plan.jobs.size()) * plan.points_per_profile > limits.max_rays)) {
+      fuzz::Broken("a plan beyond its limits: " + std::to_string(plan.jobs.size()) + " profiles");
+    }
   }
   SensorOptions back;
   const Status reread = ParseSensorOptions(SensorOptionsToYaml(sensor), "again.yaml", &back);
