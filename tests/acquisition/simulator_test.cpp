@@ -473,6 +473,23 @@ TEST(Simulator, PlansBeyondTheLimitsAreRefusedNamingTheKeys) {
   EXPECT_EQ(Simulate(o, box).summary.termination, SimulationSummary::Termination::kOverLimit);
 }
 
+// A camera casts one ray per pixel: 100 000 x 100 000 pixels (each count within its own range)
+// are 1e10 rays, refused naming both keys; a VGA camera is within the limits.
+TEST(ScanPlanLimits, CameraPixelsCountAsRays) {
+  const CadModel box = MakeBoxModel(Eigen::Vector3d(20, 20, 20), 2);
+  SensorOptions camera;
+  camera.kind = SensorKind::kCamera;
+  camera.camera_columns = 100000;
+  camera.camera_rows = 100000;
+  const Status refused = CheckScanPlanSize(camera, box.mesh, RigidTransform::Identity(), ScanPlanLimits());
+  EXPECT_EQ(refused.code(), StatusCode::kInvalidInput);
+  EXPECT_THAT(refused.message(), HasSubstr("1e+10 rays (camera_columns = 100000 x camera_rows = 100000), more than "
+                                           "ScanPlanLimits::max_rays = 200000000; lower camera_columns or camera_rows"));
+  camera.camera_columns = 640;
+  camera.camera_rows = 480;
+  EXPECT_TRUE(CheckScanPlanSize(camera, box.mesh, RigidTransform::Identity(), ScanPlanLimits()).ok());
+}
+
 TEST(Simulator, NoPointsSaysWhereTheRaysWent) {
   const CadModel box = MakeBoxModel(Eigen::Vector3d(20, 20, 20), 2);
   SimulationOptions o = TestOptions();
