@@ -26,7 +26,7 @@ TEST(DumpJson, InvalidUtf8IsReplacedAndSaid) {
     const std::string text = DumpJson(j, -1, &replaced);
     EXPECT_TRUE(replaced) << text;
     EXPECT_NE(text.find("\xef\xbf\xbd"), std::string::npos) << text;
-    EXPECT_NO_THROW((void)nlohmann::json::parse(text));
+    EXPECT_TRUE(nlohmann::json::accept(text)) << text;
   }
 }
 
