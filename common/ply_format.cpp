@@ -362,6 +362,12 @@ Status PlyBodyReader::ReadAscii(const PlyElement& element, const std::vector<Col
       }
       if (!ValidListLength(value)) return fail(item, prop, "list length " + std::to_string(value) + " is not a count");
       const size_t n = static_cast<size_t>(value);
+      // Each value takes two bytes at least (whitespace, a digit): a count beyond the text left
+      // is refused before the list is sized for it.
+      if (n > (file_.size() - pos_) / 2) {
+        return fail(item, prop, "truncated list of " + std::to_string(n) + " values (" +
+                                    std::to_string(file_.size() - pos_) + " bytes left)");
+      }
       list.resize(n);
       for (size_t k = 0; k < n; ++k) {
         SkipWhitespace(file_, &pos_);

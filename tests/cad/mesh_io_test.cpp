@@ -220,6 +220,18 @@ TEST(MeshIoBadInput, PlyDataBeyondItsCountsIsRefused) {
   EXPECT_THAT(ReadError(dir + "/more.ply").message(), HasSubstr("more.ply: line 26: 12 bytes of data follow"));
 }
 
+// An ascii list count far beyond the text left (a fuzzing finding: 166 666 666 vertex indices
+// sized a 1.3 GB list before the first value was missed) is refused at the count.
+TEST(MeshIoBadInput, PlyAsciiListLongerThanTheFileIsRefused) {
+  const std::string dir = testing::MakeTempDir();
+  std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_faces_ascii.ply"));
+  cube.replace(cube.find("4 0 3 2 1 1"), 11, "166666666 0 3 2 1 1");
+  WriteBytes(dir + "/long.ply", cube);
+  EXPECT_THAT(ReadError(dir + "/long.ply").message(),
+              HasSubstr("long.ply: line 20: element 'face' item 0, property 'vertex_indices': truncated list of "
+                        "166666666 values (71 bytes left)"));
+}
+
 // An ascii STL cut between two facets reads, with a warning the CAD reader passes on.
 TEST(MeshIoBadInput, AsciiStlWithoutEndsolidWarns) {
   const std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_ascii.stl"));
