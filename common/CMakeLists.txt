@@ -23,6 +23,7 @@ cadinspect_add_library(NAME common
     status.cpp
     text_parse.cpp
     units.cpp
+    utf8_text.cpp
   PUBLIC_DEPS Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE_DEPS nanoflann::nanoflann TBB::tbb)
 configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/common/version.h @ONLY)

@@ -58,7 +58,8 @@ cadinspect_add_fuzzer(cad_front_end SOURCE fuzz_cad_front_end.cpp DEPS cadinspec
   SEEDS demo/demo_part.igs demo/demo_part.stp)
 
 # The reader and spec unit tests under the same sanitizers (CTest names as in build/).
-foreach(test file_read_test text_parse_test binary_scalars_test ply_format_test json_text_test staged_directory_test)
+foreach(test file_read_test text_parse_test binary_scalars_test ply_format_test json_text_test utf8_text_test
+    staged_directory_test)
   cadinspect_add_test(common ${test} SOURCES ${PROJECT_SOURCE_DIR}/tests/common/${test}.cpp)
 endforeach()
 cadinspect_add_test(cad mesh_io_test SOURCES ${PROJECT_SOURCE_DIR}/tests/cad/mesh_io_test.cpp DEPS cadinspect::cad)

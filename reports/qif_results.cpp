@@ -5,12 +5,16 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "common/utf8_text.h"
+
 namespace cadinspect {
 namespace {
 
+// Text from the inputs as XML character data: valid UTF-8 (invalid bytes as U+FFFD, as in
+// result.json), markup characters escaped.
 std::string Escape(const std::string& text) {
   std::string out;
-  for (char c : text) {
+  for (char c : ValidUtf8(text)) {
     switch (c) {
       case '&': out += "&amp;"; break;
       case '<': out += "&lt;"; break;

@@ -42,6 +42,7 @@ int Count(const std::string& text, const std::string& what) {
 TEST(QifResults, SyntheticPartCharacteristicsAndStatuses) {
   testing::SyntheticPart part = testing::MakeSyntheticPart(3, 2, 30000);
   part.result.inputs.serial = "SN <7> & co";
+  part.result.inputs.spec_name = "caf\xe9 rev A";  // Latin-1 from a tolerance file: not UTF-8
   part.result.inputs.cad_path = "plate.stp";
   part.result.inputs.date_utc = "2025-12-12T09:00:00Z";
   const std::string qif = QifResultsText(part.result);
@@ -51,6 +52,7 @@ TEST(QifResults, SyntheticPartCharacteristicsAndStatuses) {
   EXPECT_EQ(Count(qif, "<OtherSurfaceFeatureItem "), faces);
   EXPECT_EQ(Count(qif, "band</Name>"), faces);
   EXPECT_THAT(qif, HasSubstr("<SerialNumber>SN &lt;7&gt; &amp; co</SerialNumber>"));
+  EXPECT_THAT(qif, HasSubstr("<ModelNumber>caf\xef\xbf\xbd rev A</ModelNumber>"));  // U+FFFD, as in result.json
   EXPECT_THAT(qif, HasSubstr("<OtherDigitalModelFormat>STEP</OtherDigitalModelFormat>"));
   // The bump tile's band says REWORK, the dent's FAIL, the bottom (not inspected) NOT_ANALYZED;
   // the part's status is the verdict.
