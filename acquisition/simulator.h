@@ -103,7 +103,7 @@ struct SimulationSummary {
   double min_sigma_mm = 0.0, max_sigma_mm = 0.0;  // range-noise sigma over surface points
   double seconds = 0.0;
 
-  bool IsSuccess() const { return termination == Termination::kSuccess; }
+  bool ok() const { return termination == Termination::kSuccess; }
   std::string BriefReport() const;
   std::string FullReport() const;
 };

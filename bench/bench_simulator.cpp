@@ -59,7 +59,7 @@ void BM_Simulate1MPoints(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(summary.points);
   state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(summary.points) * state.iterations(),
                                                       benchmark::Counter::kIsRate);
-  if (!summary.IsSuccess()) state.SkipWithError(summary.message.c_str());
+  if (!summary.ok()) state.SkipWithError(summary.message.c_str());
 }
 BENCHMARK(BM_Simulate1MPoints)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 

@@ -27,18 +27,18 @@ bool MeshFacesOptions::Check(std::string* error) const {
   return false;
 }
 
-const char* ToString(MeshFacesTermination termination) {
+const char* ToString(MeshFacesSummary::Termination termination) {
   switch (termination) {
-    case MeshFacesTermination::kNotRun: return "not_run";
-    case MeshFacesTermination::kSuccess: return "success";
-    case MeshFacesTermination::kFailed: return "failed";
+    case MeshFacesSummary::Termination::kNotRun: return "not_run";
+    case MeshFacesSummary::Termination::kSuccess: return "success";
+    case MeshFacesSummary::Termination::kFailed: return "failed";
   }
   return "not_run";
 }
 
-bool FromString(const std::string& text, MeshFacesTermination* termination) {
-  for (auto t : {MeshFacesTermination::kNotRun, MeshFacesTermination::kSuccess,
-                 MeshFacesTermination::kFailed}) {
+bool FromString(const std::string& text, MeshFacesSummary::Termination* termination) {
+  for (auto t : {MeshFacesSummary::Termination::kNotRun, MeshFacesSummary::Termination::kSuccess,
+                 MeshFacesSummary::Termination::kFailed}) {
     if (text == ToString(t)) {
       *termination = t;
       return true;
@@ -164,7 +164,7 @@ Status MeshToCadModel(Mesh mesh, const MeshFacesOptions& options, CadModel* mode
   s = MeshFacesSummary{};
   const auto start = std::chrono::steady_clock::now();
   auto fail = [&](Status status) {
-    s.termination = MeshFacesTermination::kFailed;
+    s.termination = MeshFacesSummary::Termination::kFailed;
     s.message = status.message();
     return status;
   };
@@ -282,7 +282,7 @@ Status MeshToCadModel(Mesh mesh, const MeshFacesOptions& options, CadModel* mode
   s.num_faces = static_cast<int>(model->faces.size());
   model->mesh = std::move(mesh);
   model->chord_tolerance_mm = 0.0;
-  s.termination = MeshFacesTermination::kSuccess;
+  s.termination = MeshFacesSummary::Termination::kSuccess;
   s.message = s.BriefReport();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CI_LOG(kDebug) << s.message;

@@ -28,16 +28,13 @@ struct MeshFacesOptions {
   bool Check(std::string* error) const;
 };
 
-enum class MeshFacesTermination {
-  kNotRun,
-  kSuccess,
-  kFailed,  // no usable triangle
-};
-const char* ToString(MeshFacesTermination termination);  // "not_run", "success", "failed"
-bool FromString(const std::string& text, MeshFacesTermination* termination);
-
 struct MeshFacesSummary {
-  MeshFacesTermination termination = MeshFacesTermination::kNotRun;
+  enum class Termination {
+    kNotRun,
+    kSuccess,
+    kFailed,  // no usable triangle
+  };
+  Termination termination = Termination::kNotRun;
   std::string message;
   size_t input_vertices = 0;
   size_t welded_vertices = 0;        // vertices after welding
@@ -53,6 +50,8 @@ struct MeshFacesSummary {
   std::string BriefReport() const;
   std::string FullReport() const;
 };
+const char* ToString(MeshFacesSummary::Termination termination);  // "not_run", "success", "failed"
+bool FromString(const std::string& text, MeshFacesSummary::Termination* termination);
 
 // Builds model from mesh: model->mesh is the welded mesh with triangle_face_id (no vertex_uv),
 // model->faces the regions in the order of their lowest triangle index, each with type,

@@ -11,6 +11,8 @@
 namespace cadinspect {
 namespace {
 
+using Termination = FitQuality::Termination;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Below this distance to the axis (in units of the data scale) a point's radial direction is
 // undefined; its Jacobian row then uses a zero radial direction.
@@ -29,7 +31,7 @@ struct Normalised {
 // Validates inputs and normalises; returns false with termination/message set on failure.
 bool Prepare(const std::vector<Eigen::Vector3d>& points, const std::vector<double>* weights,
              int min_points, const char* what, Normalised* n, FitQuality* quality) {
-  auto fail = [&](FitTermination t, const std::string& m) {
+  auto fail = [&](Termination t, const std::string& m) {
     quality->termination = t;
     quality->message = std::string(what) + ": " + m;
     return false;
@@ -37,7 +39,7 @@ bool Prepare(const std::vector<Eigen::Vector3d>& points, const std::vector<doubl
   if (weights && weights->size() != points.size()) {
     std::ostringstream m;
     m << weights->size() << " weights for " << points.size() << " points";
-    return fail(FitTermination::kDegenerate, m.str());
+    return fail(Termination::kDegenerate, m.str());
   }
   n->w.assign(points.size(), 1.0);
   int positive = 0;
@@ -45,21 +47,21 @@ bool Prepare(const std::vector<Eigen::Vector3d>& points, const std::vector<doubl
   Eigen::Vector3d sum_p = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < points.size(); ++i) {
     if (weights) n->w[i] = (*weights)[i];
-    if (!std::isfinite(n->w[i]) || n->w[i] < 0.0) return fail(FitTermination::kDegenerate, "weight " + std::to_string(i) + " is negative or not finite");
-    if (!points[i].allFinite()) return fail(FitTermination::kDegenerate, "point " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(n->w[i]) || n->w[i] < 0.0) return fail(Termination::kDegenerate, "weight " + std::to_string(i) + " is negative or not finite");
+    if (!points[i].allFinite()) return fail(Termination::kDegenerate, "point " + std::to_string(i) + " is not finite");
     if (n->w[i] > 0.0) ++positive;
     sum_w += n->w[i];
     sum_p += n->w[i] * points[i];
   }
   if (positive < min_points) {
-    return fail(FitTermination::kTooFewPoints, std::to_string(positive) + " points with positive weight, need " +
+    return fail(Termination::kTooFewPoints, std::to_string(positive) + " points with positive weight, need " +
                                                    std::to_string(min_points));
   }
   n->centroid = sum_p / sum_w;
   double spread = 0.0;
   for (size_t i = 0; i < points.size(); ++i) spread += n->w[i] * (points[i] - n->centroid).squaredNorm();
   n->scale = std::sqrt(spread / sum_w);
-  if (!(n->scale > 0.0)) return fail(FitTermination::kDegenerate, "all points coincide");
+  if (!(n->scale > 0.0)) return fail(Termination::kDegenerate, "all points coincide");
   n->q.resize(points.size());
   n->scatter.setZero();
   for (size_t i = 0; i < points.size(); ++i) {
@@ -101,12 +103,12 @@ double RunLevenbergMarquardt(const Model& model, const Normalised& n, const Prim
   };
   double cost = cost_of(*state);
   if (!std::isfinite(cost)) {
-    quality->termination = FitTermination::kDegenerate;
+    quality->termination = Termination::kDegenerate;
     quality->message = "start is not finite";
     return kInf;
   }
   double lambda = -1.0;
-  quality->termination = FitTermination::kMaxIterations;
+  quality->termination = Termination::kMaxIterations;
   quality->iterations = 0;
   for (int it = 0; it < options.max_iterations; ++it) {
     quality->iterations = it + 1;
@@ -122,7 +124,7 @@ double RunLevenbergMarquardt(const Model& model, const Normalised& n, const Prim
     }
     const double mean_diag = a.trace() / N;
     if (!(mean_diag > 0.0) || !std::isfinite(mean_diag)) {
-      quality->termination = FitTermination::kDegenerate;
+      quality->termination = Termination::kDegenerate;
       quality->message = "Jacobian vanishes";
       return cost;
     }
@@ -145,7 +147,7 @@ double RunLevenbergMarquardt(const Model& model, const Normalised& n, const Prim
           cost = c;
           lambda = std::max(lambda * 0.1, 1e-15);
           if (small_step || small_gain) {
-            quality->termination = FitTermination::kConverged;
+            quality->termination = Termination::kConverged;
             return cost;
           }
         } else {
@@ -154,7 +156,7 @@ double RunLevenbergMarquardt(const Model& model, const Normalised& n, const Prim
       }
       // No step decreases the cost any more within rounding: a stationary point.
       if (!accepted && lambda > 1e14) {
-        quality->termination = FitTermination::kConverged;
+        quality->termination = Termination::kConverged;
         return cost;
       }
     }
@@ -355,7 +357,7 @@ bool FitCylinderNormalised(const Normalised& n, const Eigen::Vector3d* hint, con
     }
   }
   if (!std::isfinite(best_cost)) {
-    quality->termination = FitTermination::kDegenerate;
+    quality->termination = Termination::kDegenerate;
     quality->message = "no start converged (points on a line or a plane?)";
     return false;
   }
@@ -366,20 +368,20 @@ bool FitCylinderNormalised(const Normalised& n, const Eigen::Vector3d* hint, con
 
 }  // namespace
 
-const char* ToString(FitTermination termination) {
+const char* ToString(FitQuality::Termination termination) {
   switch (termination) {
-    case FitTermination::kNotRun: return "not_run";
-    case FitTermination::kConverged: return "converged";
-    case FitTermination::kMaxIterations: return "max_iterations";
-    case FitTermination::kTooFewPoints: return "too_few_points";
-    case FitTermination::kDegenerate: return "degenerate";
+    case Termination::kNotRun: return "not_run";
+    case Termination::kConverged: return "converged";
+    case Termination::kMaxIterations: return "max_iterations";
+    case Termination::kTooFewPoints: return "too_few_points";
+    case Termination::kDegenerate: return "degenerate";
   }
   return "not_run";
 }
 
-bool FromString(const std::string& text, FitTermination* termination) {
-  for (FitTermination t : {FitTermination::kNotRun, FitTermination::kConverged, FitTermination::kMaxIterations,
-                           FitTermination::kTooFewPoints, FitTermination::kDegenerate}) {
+bool FromString(const std::string& text, Termination* termination) {
+  for (Termination t : {Termination::kNotRun, Termination::kConverged, Termination::kMaxIterations,
+                           Termination::kTooFewPoints, Termination::kDegenerate}) {
     if (text == ToString(t)) {
       *termination = t;
       return true;
@@ -421,7 +423,7 @@ PlaneFit FitPlane(const std::vector<Eigen::Vector3d>& points, const std::vector<
   // Collinear points: the two smallest spreads vanish (to rounding, ~1e-16 relative) and the
   // normal is undetermined; 1e-14 still accepts a strip of aspect ratio 1e7.
   if (!(values(1) > 1e-14 * values(2))) {
-    fit.termination = FitTermination::kDegenerate;
+    fit.termination = Termination::kDegenerate;
     fit.message = "plane fit: points are collinear";
     return fit;
   }
@@ -430,7 +432,7 @@ PlaneFit FitPlane(const std::vector<Eigen::Vector3d>& points, const std::vector<
   fit.residuals_mm.resize(points.size());
   for (size_t i = 0; i < points.size(); ++i) fit.residuals_mm[i] = (points[i] - fit.point).dot(fit.normal);
   FinishQuality(n.w, &fit);
-  fit.termination = FitTermination::kConverged;
+  fit.termination = Termination::kConverged;
   return fit;
 }
 
@@ -548,7 +550,7 @@ ConeFit FitCone(const std::vector<Eigen::Vector3d>& points, const std::vector<do
     }
   }
   if (!std::isfinite(best_cost)) {
-    fit.termination = FitTermination::kDegenerate;
+    fit.termination = Termination::kDegenerate;
     fit.message = "cone fit: no start converged";
     return fit;
   }

@@ -16,17 +16,6 @@
 
 namespace cadinspect {
 
-// How a fit ended.
-enum class FitTermination {
-  kNotRun,
-  kConverged,       // step or gradient below tolerance
-  kMaxIterations,   // iteration cap reached; parameters are the best found
-  kTooFewPoints,    // fewer points with positive weight than the model has parameters
-  kDegenerate,      // data cannot determine the model (collinear points, zero weights, NaN)
-};
-const char* ToString(FitTermination termination);  // "not_run", "converged", ...
-bool FromString(const std::string& text, FitTermination* termination);
-
 struct PrimitiveFitOptions {
   // Levenberg–Marquardt iteration cap.
   int max_iterations = 100;
@@ -42,16 +31,26 @@ struct PrimitiveFitOptions {
 
 // Fields every fit reports.
 struct FitQuality {
-  FitTermination termination = FitTermination::kNotRun;
+  // How a fit ended.
+  enum class Termination {
+    kNotRun,
+    kConverged,       // step or gradient below tolerance
+    kMaxIterations,   // iteration cap reached; parameters are the best found
+    kTooFewPoints,    // fewer points with positive weight than the model has parameters
+    kDegenerate,      // data cannot determine the model (collinear points, zero weights, NaN)
+  };
+  Termination termination = Termination::kNotRun;
   std::string message;
   std::vector<double> residuals_mm;  // #P signed orthogonal distances (sign: see each fit)
   double rms_mm = 0.0;               // sqrt(sum w d^2 / sum w) (unweighted when no weights)
   int iterations = 0;                // LM iterations (0 for the closed-form plane)
-  bool converged() const { return termination == FitTermination::kConverged; }
+  bool converged() const { return termination == Termination::kConverged; }
   bool ok() const {
-    return termination == FitTermination::kConverged || termination == FitTermination::kMaxIterations;
+    return termination == Termination::kConverged || termination == Termination::kMaxIterations;
   }
 };
+const char* ToString(FitQuality::Termination termination);  // "not_run", "converged", ...
+bool FromString(const std::string& text, FitQuality::Termination* termination);
 
 // Plane through `point` with unit `normal`; residual = (p - point) . normal.
 struct PlaneFit : FitQuality {

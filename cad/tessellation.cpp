@@ -42,19 +42,19 @@ bool TessellationOptions::Check(std::string* error) const {
   return false;
 }
 
-const char* ToString(TessellationTermination termination) {
+const char* ToString(TessellationSummary::Termination termination) {
   switch (termination) {
-    case TessellationTermination::kNotRun: return "not_run";
-    case TessellationTermination::kSuccess: return "success";
-    case TessellationTermination::kPartial: return "partial";
-    case TessellationTermination::kFailed: return "failed";
+    case TessellationSummary::Termination::kNotRun: return "not_run";
+    case TessellationSummary::Termination::kSuccess: return "success";
+    case TessellationSummary::Termination::kPartial: return "partial";
+    case TessellationSummary::Termination::kFailed: return "failed";
   }
   return "not_run";
 }
 
-bool FromString(const std::string& text, TessellationTermination* termination) {
-  for (auto t : {TessellationTermination::kNotRun, TessellationTermination::kSuccess,
-                 TessellationTermination::kPartial, TessellationTermination::kFailed}) {
+bool FromString(const std::string& text, TessellationSummary::Termination* termination) {
+  for (auto t : {TessellationSummary::Termination::kNotRun, TessellationSummary::Termination::kSuccess,
+                 TessellationSummary::Termination::kPartial, TessellationSummary::Termination::kFailed}) {
     if (text == ToString(t)) {
       *termination = t;
       return true;
@@ -123,7 +123,7 @@ Status TessellateShape(const TopoDS_Shape& shape, const TessellationOptions& opt
   s = TessellationSummary{};
   std::string error;
   if (!options.Check(&error)) {
-    s.termination = TessellationTermination::kFailed;
+    s.termination = TessellationSummary::Termination::kFailed;
     s.message = error;
     return Status::InvalidArgument(error);
   }
@@ -153,7 +153,7 @@ Status TessellateShape(const TopoDS_Shape& shape, const TessellationOptions& opt
     }
     s.num_faces = face_id;
   } catch (const Standard_Failure& e) {
-    s.termination = TessellationTermination::kFailed;
+    s.termination = TessellationSummary::Termination::kFailed;
     s.message = std::string("OpenCASCADE meshing failed: ") + e.GetMessageString();
     *mesh = Mesh{};
     return Status::InvalidInput(s.message);
@@ -162,12 +162,12 @@ Status TessellateShape(const TopoDS_Shape& shape, const TessellationOptions& opt
   s.num_vertices = mesh->vertices.size();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (s.num_triangles == 0) {
-    s.termination = TessellationTermination::kFailed;
+    s.termination = TessellationSummary::Termination::kFailed;
     s.message = "no face could be meshed";
     return Status::InvalidInput(s.message);
   }
-  s.termination = s.faces_without_triangles.empty() ? TessellationTermination::kSuccess
-                                                    : TessellationTermination::kPartial;
+  s.termination = s.faces_without_triangles.empty() ? TessellationSummary::Termination::kSuccess
+                                                    : TessellationSummary::Termination::kPartial;
   s.message = s.faces_without_triangles.empty()
                   ? "every face meshed"
                   : std::to_string(s.faces_without_triangles.size()) + " faces got no triangles";

@@ -31,17 +31,14 @@ struct TessellationOptions {
   bool Check(std::string* error) const;
 };
 
-enum class TessellationTermination {
-  kNotRun,
-  kSuccess,  // every face has triangles
-  kPartial,  // some faces have none (listed); points near them cannot be seeded from the mesh
-  kFailed,   // no triangles at all
-};
-const char* ToString(TessellationTermination termination);  // "not_run", "success", ...
-bool FromString(const std::string& text, TessellationTermination* termination);
-
 struct TessellationSummary {
-  TessellationTermination termination = TessellationTermination::kNotRun;
+  enum class Termination {
+    kNotRun,
+    kSuccess,  // every face has triangles
+    kPartial,  // some faces have none (listed); points near them cannot be seeded from the mesh
+    kFailed,   // no triangles at all
+  };
+  Termination termination = Termination::kNotRun;
   std::string message;
   double chord_tolerance_mm = 0.0;  // the tolerance actually used
   int num_faces = 0;
@@ -52,6 +49,8 @@ struct TessellationSummary {
   std::string BriefReport() const;
   std::string FullReport() const;
 };
+const char* ToString(TessellationSummary::Termination termination);  // "not_run", "success", ...
+bool FromString(const std::string& text, TessellationSummary::Termination* termination);
 
 // Meshes every face of shape and gathers the triangulations into mesh:
 // - face ids are 1-based in TopExp_Explorer(shape, TopAbs_FACE) order (CadModel's face order);

@@ -61,7 +61,7 @@ TEST(SceneSimulation, CameraSeesTablePartAndObject) {
   Scan scan;
   ScanTruth truth;
   const SimulationSummary s = RunSimulation(o, part, &scan, &truth);
-  ASSERT_TRUE(s.IsSuccess()) << s.message;
+  ASSERT_TRUE(s.ok()) << s.message;
   // Every ray of the 120 x 90 grid hits: part, table or cube (the table fills the view).
   EXPECT_LE(scan.size(), 120u * 90u);
   size_t table = 0, cube_top = 0, part_points = 0;
@@ -94,9 +94,9 @@ TEST(SceneSimulation, CameraFrameOutputIsTheSameScene) {
   o.sensor.camera_tilt_deg = 20.0;
   Scan machine, camera;
   ScanTruth tm, tc;
-  ASSERT_TRUE(RunSimulation(o, part, &machine, &tm).IsSuccess());
+  ASSERT_TRUE(RunSimulation(o, part, &machine, &tm).ok());
   o.sensor.camera_frame = true;
-  ASSERT_TRUE(RunSimulation(o, part, &camera, &tc).IsSuccess());
+  ASSERT_TRUE(RunSimulation(o, part, &camera, &tc).ok());
   ASSERT_EQ(machine.size(), camera.size());
   for (size_t i = 0; i < machine.size(); ++i) {
     EXPECT_THAT(tc.cad_from_scan * camera.points[i], EigenNear(tm.cad_from_scan * machine.points[i], 1e-9));
@@ -113,7 +113,7 @@ TEST(SceneSimulation, MixedPixelsLieBesideEdges) {
   o.sensor.mixed_pixel_probability = 1.0;
   Scan scan;
   ScanTruth truth;
-  ASSERT_TRUE(RunSimulation(o, part, &scan, &truth).IsSuccess());
+  ASSERT_TRUE(RunSimulation(o, part, &scan, &truth).ok());
   size_t mixed = 0;
   for (size_t i = 0; i < scan.size(); ++i) {
     if (truth.points[i].kind != PointKind::kSpeckle) continue;

@@ -89,7 +89,7 @@ TEST(Simulator, NoiseOnPlaneMatchesConfiguredSigma) {
   SimulationOptions o = TestOptions();
   o.sensor.range_sigma_mm = 0.025;
   const Result r = Simulate(o, plane);
-  ASSERT_TRUE(r.summary.IsSuccess()) << r.summary.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.message;
   ASSERT_GE(r.summary.surface_points, 100000);
   EXPECT_EQ(r.summary.outlier_fraction, 0.0);
   std::vector<double> residual, normalised;
@@ -132,7 +132,7 @@ TEST(Simulator, PointsLieOnBumpedCylinderWithinNoise) {
   bump.center_mm = Eigen::Vector3d(0, 0, 20);
   o.defects.defects = {bump};
   const Result r = Simulate(o, shaft);
-  ASSERT_TRUE(r.summary.IsSuccess()) << r.summary.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.message;
   ASSERT_GE(r.summary.surface_points, 100000);
   DefectField field;
   ASSERT_TRUE(DefectField::Build(o.defects, shaft, &field).ok());
@@ -174,7 +174,7 @@ TEST(Simulator, DentOnPlaneIsMeasured) {
   dent.center_mm = Eigen::Vector3d::Zero();
   o.defects.defects = {dent};
   const Result r = Simulate(o, plane);
-  ASSERT_TRUE(r.summary.IsSuccess()) << r.summary.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.message;
   double deepest = 0.0;
   for (size_t i = 0; i < r.scan.size(); ++i) {
     const Eigen::Vector3d p = r.truth.cad_from_scan * r.scan.points[i];
@@ -201,7 +201,7 @@ TEST(Simulator, OutlierFractionIsMet) {
   for (double f : {0.0, 0.3, 0.8}) {
     o.sensor.outlier_fraction = f;
     const Result r = Simulate(o, box);
-    ASSERT_TRUE(r.summary.IsSuccess()) << r.summary.message;
+    ASSERT_TRUE(r.summary.ok()) << r.summary.message;
     // Binomial sampling over > 1e5 points: standard error < 0.0015; 0.01 is > 6 of them.
     EXPECT_NEAR(r.truth.OutlierFraction(), f, 0.01) << "target " << f;
     EXPECT_EQ(r.summary.outlier_fraction, r.truth.OutlierFraction());
@@ -249,7 +249,7 @@ TEST(Simulator, GrazingFacesDropOut) {
   SimulationOptions o = TestOptions();
   o.sensor.max_incidence_deg = 60.0;  // B is seen at 70 +- 5 deg (fan half-angle)
   Result r = Simulate(o, m);
-  ASSERT_TRUE(r.summary.IsSuccess()) << r.summary.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.message;
   EXPECT_GT(r.summary.points_per_face[0], 10000);
   EXPECT_EQ(r.summary.points_per_face[1], 0);
   EXPECT_GT(r.summary.grazing, 1000);
@@ -264,7 +264,7 @@ TEST(Simulator, HiddenFaceGetsNoPoints) {
   o.sensor.field_of_view_deg = 30.0;
   o.sensor.views = {RotaryView{0, 0}, RotaryView{90, 20}, RotaryView{180, -20}};
   const Result r = Simulate(o, box);
-  ASSERT_TRUE(r.summary.IsSuccess()) << r.summary.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.message;
   // Face 6 (-z) faces away from every view; the top and the tilted-towards sides are seen.
   EXPECT_EQ(r.summary.points_per_face[5], 0);
   EXPECT_GT(r.summary.points_per_face[4], 10000);
@@ -306,11 +306,11 @@ TEST(Simulator, DetectorOcclusionShadowsPoints) {
   SimulationOptions o = TestOptions();
   o.sensor.baseline_mm = 0.0;
   const Result without = Simulate(o, m);
-  ASSERT_TRUE(without.summary.IsSuccess()) << without.summary.message;
+  ASSERT_TRUE(without.summary.ok()) << without.summary.message;
   EXPECT_EQ(without.summary.occluded, 0);
   o.sensor.baseline_mm = 40.0;
   const Result with = Simulate(o, m);
-  ASSERT_TRUE(with.summary.IsSuccess()) << with.summary.message;
+  ASSERT_TRUE(with.summary.ok()) << with.summary.message;
   EXPECT_GT(with.summary.occluded, 1000);
   EXPECT_LT(with.summary.points_per_face[6], without.summary.points_per_face[6]);
   // Every floor point that was written is seen by the detector (laser origin + 40 mm along
@@ -335,12 +335,12 @@ TEST(Simulator, MultipathOnlyNearConcaveEdges) {
   o.sensor.outlier_fraction = 0.3;
   o.sensor.multipath_share = 1.0;
   const Result r = Simulate(o, corner);
-  ASSERT_TRUE(r.summary.IsSuccess()) << r.summary.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.message;
   EXPECT_GT(r.summary.multipath_points, 50);
   EXPECT_GT(r.summary.speckle_points, r.summary.multipath_points);  // most spots have no lit neighbour
   // A single plane has no concave neighbour: every spurious point is a speckle spike.
   const Result flat = Simulate(o, PlaneModel(20.0, 4));
-  ASSERT_TRUE(flat.summary.IsSuccess());
+  ASSERT_TRUE(flat.summary.ok());
   EXPECT_EQ(flat.summary.multipath_points, 0);
   EXPECT_GT(flat.summary.speckle_points, 1000);
 }
@@ -359,7 +359,7 @@ TEST(Simulator, SameSeedSameOutputAnyThreadCount) {
     tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
     b = Simulate(o, box);
   }
-  ASSERT_TRUE(a.summary.IsSuccess());
+  ASSERT_TRUE(a.summary.ok());
   ASSERT_EQ(a.scan.size(), b.scan.size());
   for (size_t i = 0; i < a.scan.size(); ++i) {
     ASSERT_EQ(a.scan.points[i], b.scan.points[i]) << i;  // bitwise
@@ -378,7 +378,7 @@ TEST(Simulator, RandomPoseIsRecoveredByTruth) {
   o.pose_mode = PoseMode::kRandom;
   o.seed = 7;
   const Result r = Simulate(o, box);
-  ASSERT_TRUE(r.summary.IsSuccess()) << r.summary.message;
+  ASSERT_TRUE(r.summary.ok()) << r.summary.message;
   const RigidTransform scan_from_cad = SimulationPose(o, box);
   EXPECT_THAT(r.truth.cad_from_scan.Matrix(), EigenNear(scan_from_cad.Inverse().Matrix(), 1e-12));
   EXPECT_GT(scan_from_cad.RotationAngleDeg(), 1.0);  // registration has real work to do

@@ -38,7 +38,7 @@ std::vector<std::string> SimulateDemoScans(const std::string& dir, const std::st
     Scan scan;
     ScanTruth truth;
     const SimulationSummary summary = RunSimulation(options, model, &scan, &truth);
-    if (!summary.IsSuccess()) return ADD_FAILURE() << summary.message, paths;
+    if (!summary.ok()) return ADD_FAILURE() << summary.message, paths;
     const std::string path = dir + "/" + prefix + std::to_string(k + 1) + ".ply";
     if (Status s = WriteScan(path, scan, ScanFormat::kPlyBinary); !s.ok()) return ADD_FAILURE() << s.ToString(), paths;
     paths.push_back(path);

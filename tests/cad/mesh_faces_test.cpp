@@ -119,7 +119,7 @@ TEST(MeshFaces, OnlyDegenerateTrianglesIsInvalidInput) {
   MeshFacesSummary summary;
   const Status status = MeshToCadModel(mesh, MeshFacesOptions{}, &model, &summary);
   EXPECT_EQ(status.code(), StatusCode::kInvalidInput);
-  EXPECT_EQ(summary.termination, MeshFacesTermination::kFailed);
+  EXPECT_EQ(summary.termination, MeshFacesSummary::Termination::kFailed);
   EXPECT_EQ(summary.degenerate_triangles, 2u);
 }
 

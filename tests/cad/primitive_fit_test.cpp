@@ -10,6 +10,8 @@
 namespace cadinspect {
 namespace {
 
+using Termination = FitQuality::Termination;
+
 using testing::TestRng;
 
 // Noise-free data lie exactly on the model, so LM converges quadratically to rounding; 1e-6 mm
@@ -60,13 +62,13 @@ TEST(PrimitiveFitOptions, CheckNamesTheField) {
 }
 
 TEST(FitTermination, StringsRoundTrip) {
-  for (FitTermination t : {FitTermination::kNotRun, FitTermination::kConverged, FitTermination::kMaxIterations,
-                           FitTermination::kTooFewPoints, FitTermination::kDegenerate}) {
-    FitTermination back;
+  for (Termination t : {Termination::kNotRun, Termination::kConverged, Termination::kMaxIterations,
+                        Termination::kTooFewPoints, Termination::kDegenerate}) {
+    Termination back;
     ASSERT_TRUE(FromString(ToString(t), &back));
     EXPECT_EQ(back, t);
   }
-  FitTermination t;
+  Termination t;
   EXPECT_FALSE(FromString("bogus", &t));
 }
 
@@ -115,11 +117,11 @@ TEST(FitPlane, ZeroWeightsIgnoreGrossPoints) {
 }
 
 TEST(FitPlane, DegenerateInputsAreReported) {
-  EXPECT_EQ(FitPlane({{0, 0, 0}, {1, 1, 1}}).termination, FitTermination::kTooFewPoints);
-  EXPECT_EQ(FitPlane({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}).termination, FitTermination::kDegenerate);
+  EXPECT_EQ(FitPlane({{0, 0, 0}, {1, 1, 1}}).termination, Termination::kTooFewPoints);
+  EXPECT_EQ(FitPlane({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}).termination, Termination::kDegenerate);
   const std::vector<double> short_weights = {1.0};
-  EXPECT_EQ(FitPlane({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, &short_weights).termination, FitTermination::kDegenerate);
-  EXPECT_EQ(FitPlane({{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}}).termination, FitTermination::kDegenerate);
+  EXPECT_EQ(FitPlane({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, &short_weights).termination, Termination::kDegenerate);
+  EXPECT_EQ(FitPlane({{0, 0, 0}, {1, 0, 0}, {0, NAN, 0}}).termination, Termination::kDegenerate);
 }
 
 // Thesis §2.3, Table 2.3: centre (0.5, 0.5, 1.0), radius 10, twenty points with Gaussian noise

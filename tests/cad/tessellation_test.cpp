@@ -43,7 +43,7 @@ TEST(Tessellation, EveryTriangleHasAFaceAndTheMeshEnclosesTheVolume) {
   Mesh mesh;
   TessellationSummary summary;
   ASSERT_TRUE(TessellateShape(shape, TessellationOptions{}, &mesh, &summary).ok());
-  EXPECT_EQ(summary.termination, TessellationTermination::kSuccess);
+  EXPECT_EQ(summary.termination, TessellationSummary::Termination::kSuccess);
   EXPECT_EQ(summary.num_faces, 7);
   ASSERT_EQ(mesh.triangle_face_id.size(), mesh.triangles.size());
   ASSERT_EQ(mesh.vertex_uv.size(), mesh.vertices.size());

@@ -50,7 +50,7 @@ Simulated Simulate(const CadModel& model, uint64_t seed, const std::string& defe
   if (!defects_yaml.empty()) EXPECT_TRUE(ParseDefectSpec(defects_yaml, "defects", &sim.defects).ok());
   Simulated s;
   const SimulationSummary summary = RunSimulation(sim, model, &s.scan, &s.truth);
-  EXPECT_TRUE(summary.IsSuccess()) << summary.message;
+  EXPECT_TRUE(summary.ok()) << summary.message;
   return s;
 }
 

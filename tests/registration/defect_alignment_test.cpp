@@ -33,7 +33,7 @@ Simulated Simulate(const testing::Part& part, const DefectSpec& defects, uint64_
   sim.seed = seed;
   Simulated out;
   const SimulationSummary ss = RunSimulation(sim, part.model, &out.scan, &out.truth);
-  EXPECT_TRUE(ss.IsSuccess()) << ss.message;
+  EXPECT_TRUE(ss.ok()) << ss.message;
   return out;
 }
 

@@ -33,7 +33,7 @@ TEST(RegistrationReal, SimulatedDemoScan) {
   Scan scan;
   ScanTruth truth;
   const SimulationSummary ss = RunSimulation(sim, part->model, &scan, &truth);
-  ASSERT_TRUE(ss.IsSuccess()) << ss.message;
+  ASSERT_TRUE(ss.ok()) << ss.message;
   Rng& rng = testing::TestRng();
   const RigidTransform start = testing::RandomPerturbation(10.0, 5.0, &rng) * truth.cad_from_scan;
   RegistrationOptions options;

@@ -27,7 +27,7 @@ Scan DemoScan(ScanTruth* truth) {
   sim.sensor.outlier_fraction = 0.1;
   sim.seed = 5;
   Scan scan;
-  EXPECT_TRUE(RunSimulation(sim, DemoPart().model, &scan, truth).IsSuccess());
+  EXPECT_TRUE(RunSimulation(sim, DemoPart().model, &scan, truth).ok());
   return scan;
 }
 
@@ -61,7 +61,7 @@ TEST(SceneRegistration, PartOnTableBetweenClampsIsFound) {
     sim.random_max_tilt_deg = 20.0;
     Scan scan;
     ScanTruth truth;
-    ASSERT_TRUE(RunSimulation(sim, part.model, &scan, &truth).IsSuccess());
+    ASSERT_TRUE(RunSimulation(sim, part.model, &scan, &truth).ok());
     SceneData data;
     const SceneRegistrationSummary s = RunSceneRegistration(SceneRegistrationOptions(), part.model,
                                                             part.projector->index(), part.projector.get(), scan, &data);
@@ -95,7 +95,7 @@ TEST(SceneRegistration, SceneWithoutThePartFindsNoPose) {
   sim.random_max_tilt_deg = 20.0;
   Scan scan;
   ScanTruth truth;
-  ASSERT_TRUE(RunSimulation(sim, part.model, &scan, &truth).IsSuccess());
+  ASSERT_TRUE(RunSimulation(sim, part.model, &scan, &truth).ok());
   Scan without;
   for (size_t i = 0; i < scan.size(); ++i) {
     if (truth.points[i].kind != PointKind::kSurface) without.points.push_back(scan.points[i]);

@@ -115,7 +115,7 @@ TEST(QifResults, NistInspectionValidates) {
   Scan scan;
   ScanTruth truth;
   const SimulationSummary simulated = RunSimulation(sim, model, &scan, &truth);
-  ASSERT_TRUE(simulated.IsSuccess()) << simulated.message;
+  ASSERT_TRUE(simulated.ok()) << simulated.message;
   Status status;
   const auto projector = CadProjector::Build(model, ProjectionOptions(), &status);
   ASSERT_TRUE(projector) << status.ToString();

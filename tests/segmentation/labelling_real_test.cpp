@@ -39,7 +39,7 @@ void CheckRealModel(const char* name, const char* relative_path, const SensorOpt
   Scan scan;
   ScanTruth truth;
   const SimulationSummary simulated = RunSimulation(sim, model, &scan, &truth);
-  ASSERT_TRUE(simulated.IsSuccess()) << simulated.message;
+  ASSERT_TRUE(simulated.ok()) << simulated.message;
   ASSERT_EQ(truth.points.size(), scan.points.size());
   std::printf("%s\n", simulated.BriefReport().c_str());
   // The conditions: 30 % outliers, about 200 k points (test time).
