@@ -1,9 +1,12 @@
 // Indexed mesh formats: PLY meshes (vertex + face elements) and Wavefront OBJ.
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "cad/mesh_io_internal.h"
-#include "common/text_parse.h"
+#include "common/number_format.h"
 #include "common/ply_format.h"
+#include "common/text_parse.h"
 
 namespace cadinspect::mesh_io_internal {
 namespace {
@@ -98,7 +101,16 @@ Status ReadPlyMesh(const std::string& path, std::string_view file, double mm, Me
   if (!face_ids.empty()) {
     mesh->triangle_face_id.resize(mesh->triangles.size());
     for (size_t t = 0; t < mesh->triangles.size(); ++t) {
-      mesh->triangle_face_id[t] = static_cast<int>(face_ids[triangle_item[t]]);
+      const double id = face_ids[triangle_item[t]];
+      // A face id is a 1-based int; anything else (NaN, 2.5, 1e47) has no face to name.
+      if (!(id >= 1.0 && id <= static_cast<double>(std::numeric_limits<int>::max())) || id != std::floor(id)) {
+        std::string value;
+        AppendDouble(&value, id);
+        return Status::InvalidInput(path + ": line " + std::to_string(face.header_line) + ": face row " +
+                                    std::to_string(triangle_item[t] + 1) + " has face_id " + value +
+                                    ", not a positive integer");
+      }
+      mesh->triangle_face_id[t] = static_cast<int>(id);
     }
   }
   info->format = PlyFormatName(header.encoding);

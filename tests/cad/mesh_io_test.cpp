@@ -232,6 +232,22 @@ TEST(MeshIoBadInput, PlyAsciiListLongerThanTheFileIsRefused) {
                         "166666666 values (71 bytes left)"));
 }
 
+// A face id names a CAD face (1-based int): a huge, fractional or zero id is refused, never
+// converted to an int it does not fit.
+TEST(MeshIoBadInput, PlyFaceIdsThatAreNotPositiveIntegersAreRefused) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_faces_ascii.ply"));
+  for (const char* id : {"5.6e47", "2.5", "0", "nan"}) {
+    std::string bad = cube;
+    bad.replace(bad.find("4 0 3 2 1 1"), 11, std::string("4 0 3 2 1 ") + id);
+    WriteBytes(dir + "/id.ply", bad);
+    const std::string message = ReadError(dir + "/id.ply").message();
+    EXPECT_THAT(message, HasSubstr("id.ply: line ")) << id;
+    EXPECT_THAT(message, HasSubstr(": face row 1 has face_id ")) << id;
+    EXPECT_THAT(message, HasSubstr(", not a positive integer")) << id;
+  }
+}
+
 // An ascii STL cut between two facets reads, with a warning the CAD reader passes on.
 TEST(MeshIoBadInput, AsciiStlWithoutEndsolidWarns) {
   const std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_ascii.stl"));
