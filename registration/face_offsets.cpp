@@ -34,6 +34,9 @@ bool FaceExclusionOptions::Check(std::string* error) const {
   if (!(search_distance_mm > 0.0) || !std::isfinite(search_distance_mm)) {
     return fail("search_distance_mm", search_distance_mm, "> 0");
   }
+  if (!(max_unexplained_share > 0.0 && max_unexplained_share <= 1.0)) {
+    return fail("max_unexplained_share", max_unexplained_share, "in (0, 1]");
+  }
   return true;
 }
 
@@ -71,6 +74,22 @@ std::vector<int> FacesToExclude(const FaceExclusionOptions& o, const std::vector
     const bool was = std::binary_search(excluded.begin(), excluded.end(), f.face_id);
     const double limit = (was ? o.readmit_scales : o.exclude_scales) * scale_mm;
     if (std::abs(f.offset_mm) > limit && f.spread_mm <= o.max_spread_scales * scale_mm) out.push_back(f.face_id);
+  }
+  return out;
+}
+
+std::vector<FaceOffset> UnexplainedFaces(const FaceExclusionOptions& o, const std::vector<FaceOffset>& offsets,
+                                         const std::vector<int>& excluded, double scale_mm,
+                                         const FaceMask& may_exclude) {
+  std::vector<FaceOffset> out;
+  if (o.max_unexplained_share >= 1.0) return out;
+  for (const FaceOffset& f : offsets) {
+    if (!FaceTakesPart(may_exclude, f.face_id) || f.points < static_cast<size_t>(o.min_points)) continue;
+    if (std::binary_search(excluded.begin(), excluded.end(), f.face_id)) continue;
+    if (f.share >= o.max_unexplained_share && std::abs(f.offset_mm) > o.exclude_scales * scale_mm &&
+        f.spread_mm > o.max_spread_scales * scale_mm) {
+      out.push_back(f);
+    }
   }
   return out;
 }

@@ -41,6 +41,15 @@ struct FaceExclusionOptions {
   // deviation to be measured (the inspection sets it from the tolerance spec's
   // outlier_distance), so that a face off by up to about half of it is judged on all its points.
   double search_distance_mm = 2.0;
+  // A face left in the fit whose points sit off (median beyond exclude_scales * s) without
+  // sitting together (spread beyond max_spread_scales * s) is explained neither by the pose
+  // nor by one offset (the defect model). Carrying at least this share of the near points, it
+  // makes the pose untrusted (RegistrationFlag::kUnexplainedFace): a pose slid along a
+  // direction its fitted faces leave free (a cylinder along its axis, a plane in itself) maps
+  // such a face onto a neighbour, and the covariance of the fitted points cannot see that. A
+  // bump leaves most of its face on the surface (median near 0); a smaller face cannot hold
+  // the pose against the rest of the part and is only measured. 1: never.
+  double max_unexplained_share = 0.05;
   bool Check(std::string* error) const;
 };
 
@@ -64,5 +73,11 @@ std::vector<FaceOffset> MeasureFaceOffsets(const SurfaceModel& surface, const st
 // part in may_exclude (FaceTakesPart) are judged. Sorted ids.
 std::vector<int> FacesToExclude(const FaceExclusionOptions& options, const std::vector<FaceOffset>& offsets,
                                 const std::vector<int>& excluded, double scale_mm, const FaceMask& may_exclude);
+
+// The faces, not in excluded and taking part in may_exclude, that sit off without sitting
+// together and carry at least options.max_unexplained_share of the near points (see there).
+std::vector<FaceOffset> UnexplainedFaces(const FaceExclusionOptions& options, const std::vector<FaceOffset>& offsets,
+                                         const std::vector<int>& excluded, double scale_mm,
+                                         const FaceMask& may_exclude);
 
 }  // namespace cadinspect

@@ -219,6 +219,7 @@ Attempt RegisterFrom(const RegistrationOptions& o, const SurfaceModel& coarse, c
   if (a.cancelled) return a;
   a.fit_faces = Without(base, best.excluded, fine.NumFaces());
   a.excluded_faces = ExcludedOffsets(best);
+  a.unexplained_faces = UnexplainedFaces(o.exclusion, best.offsets, best.excluded, best.scale_mm, base);
   a.pose = best.pose;
   a.converged = best.refined.converged;
   a.scale_mm = best.scale_mm;

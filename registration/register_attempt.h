@@ -37,6 +37,8 @@ struct Attempt {
   bool ambiguous_defect = false;
   RigidTransform alternative_pose;
   std::vector<FaceOffset> alternative_excluded;
+  // Faces neither fitted nor at one offset at pose (face_offsets.h UnexplainedFaces).
+  std::vector<FaceOffset> unexplained_faces;
   // The refinement's last pass on the final surface, at pose (empty unless it converged there):
   // refine_hits[k] of the refinement set's point k, searched to refine_radius_mm.
   std::vector<SurfacePoint> refine_hits;

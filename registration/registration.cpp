@@ -226,6 +226,16 @@ void Finish(const RegistrationOptions& o, const SurfaceModel& fine, const std::v
           << " % of the points; ";
     }
   }
+  s->unexplained_faces = a.unexplained_faces;
+  if (!a.unexplained_faces.empty()) {
+    s->flags.push_back(RegistrationFlag::kUnexplainedFace);
+    why << "face(s)";
+    for (const FaceOffset& f : a.unexplained_faces) {
+      why << (&f == &a.unexplained_faces.front() ? " " : ", ") << f.face_id << " (" << Mm(100.0 * f.share)
+          << " % of the points, median " << Mm(f.offset_mm) << " mm, spread " << Mm(f.spread_mm) << " mm)";
+    }
+    why << " sit off the surface, but not as one offset: neither the pose nor a face offset explains them; ";
+  }
   s->has_alternative = a.ambiguous_defect;
   s->alternative_cad_from_scan = a.alternative_pose;
   s->alternative_excluded_faces = a.alternative_excluded;

@@ -128,6 +128,10 @@ enum class RegistrationFlag {
   // The faces left out of the fit carry more points than the rest, or another pose leaving
   // other faces out explains the scan as well: the scan cannot tell which faces are off.
   kAmbiguousDefect,
+  // A face carrying a sizeable share of the points sits off the surface at the pose without
+  // sitting together (not one offset): neither the pose nor a defect of the offset kind
+  // explains it (FaceExclusionOptions::max_unexplained_share).
+  kUnexplainedFace,
 };
 const char* ToString(RegistrationFlag flag);  // "too_few_inliers", "residual_too_high", ...
 bool FromString(const std::string& text, RegistrationFlag* flag);
@@ -184,6 +188,8 @@ struct RegistrationSummary {
   bool has_alternative = false;
   RigidTransform alternative_cad_from_scan;
   std::vector<FaceOffset> alternative_excluded_faces;
+  // With kUnexplainedFace: the faces neither fitted nor at one offset, at the final pose.
+  std::vector<FaceOffset> unexplained_faces;
 
   // Uncertainty of the pose, parametrised as a small perturbation applied in the CAD frame
   // about covariance_centre_in_cad: p -> c + (I + [omega]x)(p - c) + tau, x = (omega rad, tau mm).

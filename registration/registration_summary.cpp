@@ -25,7 +25,7 @@ const char* const kTerminationNames[] = {"not_run", "converged", "iteration_limi
                                         "no_pose_found"};
 const char* const kFlagNames[] = {"too_few_inliers", "residual_too_high", "unobservable_dof",
                                   "uncertain_pose", "not_converged", "ambiguous_pose",
-                                  "ambiguous_defect"};
+                                  "ambiguous_defect", "unexplained_face"};
 
 std::string Num(double v, int precision = 4) {
   if (std::isinf(v)) return "inf";

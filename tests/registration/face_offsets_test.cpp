@@ -72,6 +72,24 @@ TEST(FaceOffsets, ExcludesBeyondTheLimitAndReadmitsWithHysteresis) {
   EXPECT_EQ(FacesToExclude(o, offsets, {}, 0.01, FaceMask{0, 0, 1, 1, 1}), (std::vector<int>{2}));
 }
 
+TEST(FaceOffsets, UnexplainedFacesSitOffWithoutSittingTogether) {
+  const FaceExclusionOptions o;  // off beyond 3 s, spread beyond 2 s, >= 5 % of the points
+  const std::vector<FaceOffset> offsets = {{1, 100, -0.2, 0.3, 0.4},    // off and spread: unexplained
+                                           {2, 100, -0.3, 0.01, 0.3},   // one offset: a defect
+                                           {3, 100, 0.005, 0.3, 0.2},   // spread about 0: a bump
+                                           {4, 100, 0.2, 0.3, 0.04},    // too small a share
+                                           {5, 10, 0.2, 0.3, 0.06}};    // too few points
+  const auto ids = [](const std::vector<FaceOffset>& faces) {
+    std::vector<int> out;
+    for (const FaceOffset& f : faces) out.push_back(f.face_id);
+    return out;
+  };
+  EXPECT_EQ(ids(UnexplainedFaces(o, offsets, {}, 0.01, {})), (std::vector<int>{1}));
+  // Excluded faces are explained by their offset; faces outside the fitted set are not judged.
+  EXPECT_TRUE(UnexplainedFaces(o, offsets, {1}, 0.01, {}).empty());
+  EXPECT_TRUE(UnexplainedFaces(o, offsets, {}, 0.01, FaceMask{0, 0, 1, 1, 1}).empty());
+}
+
 // RunRegistration with 10 % clutter, the +y side (18 % of the part's points) off by -0.3,
 // +0.3 and -1 mm: the pose is the rest's, within 3 of its reported sigma, and the side is
 // reported as excluded with its offset. (A shift along y would fit it instead, leaving the -y

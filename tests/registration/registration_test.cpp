@@ -61,7 +61,7 @@ TEST(RegistrationOptions, CheckReachesEveryStage) {
 }
 
 TEST(RegistrationEnums, RoundTrip) {
-  for (int i = 0; i <= static_cast<int>(RegistrationFlag::kAmbiguousDefect); ++i) {
+  for (int i = 0; i <= static_cast<int>(RegistrationFlag::kUnexplainedFace); ++i) {
     RegistrationFlag f;
     ASSERT_TRUE(FromString(ToString(static_cast<RegistrationFlag>(i)), &f));
     EXPECT_EQ(static_cast<int>(f), i);
