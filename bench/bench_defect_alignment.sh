@@ -1,10 +1,21 @@
 #!/usr/bin/env bash
 # Defect-aware registration on real models: for each model of ../shared/realdata below, the
 # three faces carrying the most points of a nominal simulated scan are, one at a time, offset
-# by -0.3, +0.3 and -1 mm (10 % clutter, the demo sensor); `cadinspect inspect` (coarse
-# alignment from the sensor frame, as a user runs it) must leave that face alone out of the
-# alignment, call it FAIL (deficit) or REWORK (excess) and every other measured face PASS,
-# with the pose within 3 reported sigma of the truth (errors at the covariance centre).
+# by -0.3, +0.3 and -1 mm (10 % clutter); `cadinspect inspect` (coarse alignment from the
+# sensor frame, as a user runs it) must leave that face alone out of the alignment, call it
+# FAIL (deficit) or REWORK (excess) and every other measured face PASS, with the pose within
+# 3 reported sigma of the truth (errors at the covariance centre).
+# The sensor is the demo's scaled to the part, as a user sets one up: every length of it
+# (standoff, depth of field, baseline, profile step, margins, speckle and multipath reach) by
+# the CAD's bounding-box diagonal over the demo part's, so that every model gets about as many
+# points as the demo part; its noise (the sensor class) and the tolerance band stay. The demo's
+# clamps belong to the demo part and are left out; the table still returns clutter.
+# A face carrying more than half the points near the surface is beyond any estimator's
+# breakdown: the high-breakdown stage takes the majority as the reference, so the right answer
+# there is "the pose follows the majority": that face is not left out of the alignment, and
+# the part is not PASS (the rest of the part then shows the offset, with the opposite sign).
+# Each row: ok (right), FLAG (registration flagged unreliable, part INCONCLUSIVE: not found,
+# but not a wrong answer) or BAD (a wrong answer given as reliable).
 #   bench/bench_defect_alignment.sh BUILD_DIR [OUT_DIR]
 # Prints one row per case and a summary; needs python3 (no modules beyond the standard ones).
 set -euo pipefail
@@ -13,8 +24,40 @@ build=$(cd "${1:?usage: bench_defect_alignment.sh BUILD_DIR [OUT_DIR]}" && pwd)
 out=${2:-/tmp/bench_defect_alignment}
 bin=$build/app/cadinspect
 shared=$here/../../shared/realdata
-sensor=$here/../fixtures/demo/sensor.yaml
+demo=$here/../fixtures/demo
 mkdir -p "$out"
+# The CAD's bounding-box diagonal, mm, from `cadinspect info --json`.
+diagonal() {
+  "$bin" info --json "$1" 2>/dev/null | python3 -c '
+import json, math, sys
+b = json.load(sys.stdin)["bbox_mm"]
+print(math.dist(b[0], b[1]))'
+}
+# The demo sensor with every length scaled by $2, clamps left out, written to $1.
+scaled_sensor() {
+  python3 - "$demo/sensor.yaml" "$1" "$2" <<'EOF'
+import re, sys
+src, dst, k = sys.argv[1], sys.argv[2], float(sys.argv[3])
+lengths = {"standoff_mm", "depth_of_field_mm", "baseline_mm", "profile_step_mm", "scan_margin_mm",
+           "speckle_min_mm", "speckle_max_mm", "multipath_max_distance_mm"}
+out, skip = [], False
+for line in open(src):
+    m = re.match(r"^(\w+):\s*([-0-9.eE+]+)\s*$", line)
+    if line.startswith("#"):
+        continue
+    if line.startswith("clamps:"):
+        skip = True
+        continue
+    if skip and (line.startswith(" ") or line.startswith("#") or not line.strip()):
+        continue
+    skip = False
+    if m and m.group(1) in lengths:
+        line = f"{m.group(1)}: {float(m.group(2)) * k:.6g}\n"
+    out.append(line)
+open(dst, "w").write("".join(out))
+EOF
+}
+demo_diagonal=$(diagonal "$demo/demo_part.igs")
 cat > "$out/tolerances.yaml" <<'EOF'
 units: mm
 name: "defect alignment bench"
@@ -28,6 +71,8 @@ seed=100
 for m in "${models[@]}"; do
   cad=$shared/$m
   name=$(basename "$m" | cut -d. -f1)
+  sensor=$out/$name-sensor.yaml
+  scaled_sensor "$sensor" "$(python3 -c "print($(diagonal "$cad") / $demo_diagonal)")"
   "$bin" simulate --cad "$cad" --sensor "$sensor" --pose $pose --seed 1 --out "$out/$name-nominal.ply" \
     --truth "$out/$name-nominal.json" >/dev/null
   faces=$(python3 - "$out/$name-nominal.csv" <<'EOF'
@@ -75,14 +120,23 @@ excluded = [e["face_id"] for e in reg["excluded_from_alignment"]]
 verdicts = {f["id"]: f["verdict"] for f in result["faces"]}
 want = "FAIL" if float(offset) < 0 else "REWORK"
 others = [f"{i}:{v}" for i, v in verdicts.items() if i != face and v not in ("PASS", "INCONCLUSIVE", "NOT_INSPECTED")]
-ok = (reg["reliable"] and excluded == [face] and verdicts.get(face) == want and not others
-      and rot_sigmas <= 3 and trans_sigmas <= 3)
-print(f"{'ok  ' if ok else 'BAD '} {name:20s} face {face:3d} ({float(share) * 100:4.1f} %) {float(offset):+.1f} mm: "
+majority = float(share) > 0.5
+if majority:
+    right = face not in excluded and result["verdict"] != "PASS"
+else:
+    right = (reg["reliable"] and excluded == [face] and verdicts.get(face) == want and not others
+             and rot_sigmas <= 3 and trans_sigmas <= 3)
+flagged = not right and not reg["reliable"] and result["verdict"] == "INCONCLUSIVE"
+tag = "ok  " if right else "FLAG" if flagged else "BAD "
+flags = ",".join(reg["flags"]) or "-"
+print(f"{tag} {name:20s} face {face:3d} ({float(share) * 100:4.1f} %) {float(offset):+.1f} mm: "
       f"face {verdicts.get(face)}, others off {others or '-'}, excluded {excluded}, "
-      f"error {rot_sigmas:.1f} / {trans_sigmas:.1f} sigma, reliable {reg['reliable']}, part {result['verdict']}, "
-      f"{float(seconds) / 1000:.1f} s")
+      f"error {rot_sigmas:.1f} / {trans_sigmas:.1f} sigma, flags {flags}, part {result['verdict']}"
+      f"{' (majority face: pose follows it)' if majority else ''}, {float(seconds) / 1000:.1f} s")
 EOF
     done
   done
 done | tee "$out/summary.txt"
-echo "$(grep -c '^ok' "$out/summary.txt") of $(wc -l < "$out/summary.txt") cases right; files in $out"
+echo "$(grep -c '^ok' "$out/summary.txt") of $(wc -l < "$out/summary.txt") cases right," \
+  "$(grep -c '^FLAG' "$out/summary.txt") flagged (INCONCLUSIVE), $(grep -c '^BAD' "$out/summary.txt") wrong;" \
+  "mean $(awk -F', ' '{t += $NF + 0} END {printf "%.1f", t / NR}' "$out/summary.txt") s per case; files in $out"
