@@ -88,5 +88,52 @@ TEST(DefectHypotheses, PlateWithEqualFacesIsFlaggedAmbiguous) {
   EXPECT_NEAR(std::abs(between.translation().z()), 0.3, 0.005);
 }
 
+// A 4 mm sheet (120 x 80 mm) scanned on both sides, its larger side (49 % of the points; the
+// other 41 %, the four edges 10 %) 0.3 mm too high: 12 sigma of the noise, twice the +-0.15 mm
+// band. The sheet moved up by 0.3 mm would fit the high side and leave the other side off
+// instead; only the edges tell the two apart (their points would run 0.3 mm past the lower
+// rim). The truth: the high side alone excluded at +0.3 mm and the pose within 3 of its sigma,
+// or, if the edges do not tell, the pose flagged; never a reliable pose that calls the other
+// side the defect.
+TEST(DefectHypotheses, ThinSheetThickerOnOneSideIsFoundOrFlagged) {
+  using V = Eigen::Vector3d;
+  using testing::Rect;
+  const V x = V::UnitX(), y = V::UnitY(), z = V::UnitZ();
+  std::vector<testing::Patch> patches = {Rect({-60, -40, 2}, x, y, 120, 80), Rect({-60, -40, -2}, y, x, 80, 120),
+                                         Rect({60, -40, -2}, y, z, 80, 4),   Rect({-60, -40, -2}, z, y, 4, 80),
+                                         Rect({-60, 40, -2}, z, x, 4, 120),  Rect({-60, -40, -2}, x, z, 120, 4)};
+  // Parts of each side hidden (where the sheet rests on its fixture), so that the shares differ.
+  patches[0].exclude_centre = V(0, 0, 2);
+  patches[0].exclude_radius = 25;
+  patches[1].exclude_centre = V(0, 0, -2);
+  patches[1].exclude_radius = 32;
+  patches[0].offset_mm = 0.3;
+  const testing::AnalyticSurface part(patches);
+  Rng& rng = testing::TestRng();
+  testing::ScanSpec spec;
+  spec.surface_points = 30000;
+  spec.outlier_fraction = 0.1;
+  spec.scan_from_cad = testing::RandomPose(50.0, &rng);
+  const Scan scan = testing::MakeScan(part, spec, &rng);
+  RegistrationOptions options;
+  options.coarse_alignment = CoarseAlignmentMode::kNever;
+  const RigidTransform start = testing::RandomPerturbation(2.0, 1.0, &rng) * spec.scan_from_cad.Inverse();
+  const RegistrationSummary s = RunRegistration(options, part, nullptr, scan, nullptr, start);
+  ASSERT_TRUE(s.ok()) << s.message;
+  if (!s.reliable()) {
+    EXPECT_TRUE(s.HasFlag(RegistrationFlag::kAmbiguousDefect) || s.HasFlag(RegistrationFlag::kUnexplainedFace))
+        << s.FullReport();
+    return;
+  }
+  const RigidTransform& truth = spec.scan_from_cad;
+  const PoseError e = ComparePoses(s.cad_from_scan, truth.Inverse(), truth * V::Zero());
+  EXPECT_LE(e.rotation_deg, 3.0 * s.rotation_sigma_deg) << s.FullReport();
+  EXPECT_LE(e.translation_mm, 3.0 * s.translation_sigma_mm) << s.FullReport();
+  ASSERT_EQ(s.excluded_faces.size(), 1u) << s.FullReport();
+  EXPECT_EQ(s.excluded_faces[0].face_id, 1);
+  // The median of ~15 000 points with noise 0.025 mm: within 0.005 mm.
+  EXPECT_NEAR(s.excluded_faces[0].offset_mm, 0.3, 0.005);
+}
+
 }  // namespace
 }  // namespace cadinspect
