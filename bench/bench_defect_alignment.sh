@@ -14,8 +14,8 @@
 # breakdown: the high-breakdown stage takes the majority as the reference, so the right answer
 # there is "the pose follows the majority": that face is not left out of the alignment, and
 # the part is not PASS (the rest of the part then shows the offset, with the opposite sign).
-# Each row: ok (right), FLAG (registration flagged unreliable, part INCONCLUSIVE: not found,
-# but not a wrong answer) or BAD (a wrong answer given as reliable).
+# Each row: ok (right), FLAG (part INCONCLUSIVE, no good face called off: not found, but not
+# a wrong answer) or BAD (a wrong verdict).
 #   bench/bench_defect_alignment.sh BUILD_DIR [OUT_DIR]
 # Prints one row per case and a summary; needs python3 (no modules beyond the standard ones).
 set -euo pipefail
@@ -126,7 +126,7 @@ if majority:
 else:
     right = (reg["reliable"] and excluded == [face] and verdicts.get(face) == want and not others
              and rot_sigmas <= 3 and trans_sigmas <= 3)
-flagged = not right and not reg["reliable"] and result["verdict"] == "INCONCLUSIVE"
+flagged = not right and result["verdict"] == "INCONCLUSIVE" and not others
 tag = "ok  " if right else "FLAG" if flagged else "BAD "
 flags = ",".join(reg["flags"]) or "-"
 print(f"{tag} {name:20s} face {face:3d} ({float(share) * 100:4.1f} %) {float(offset):+.1f} mm: "
