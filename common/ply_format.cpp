@@ -254,6 +254,9 @@ Status PlyBodyReader::Read(size_t index, const std::vector<Column>& columns, int
   }
   const PlyElement& element = header_.elements[index];
   ++next_element_;
+  // An element without properties occupies no bytes whatever its count: nothing to read (and
+  // no loop over a count the file's size cannot bound).
+  if (element.properties.empty()) return Status::Ok();
   if (header_.encoding == PlyEncoding::kAscii) return ReadAscii(element, columns, list_property, sink);
   const size_t stride = element.FixedStride();
   if (stride == 0) return ReadBinaryLists(element, columns, list_property, sink);

@@ -248,6 +248,16 @@ TEST(MeshIoBadInput, PlyFaceIdsThatAreNotPositiveIntegersAreRefused) {
   }
 }
 
+// An element without properties takes no bytes: its count, however large, costs nothing.
+TEST(MeshIoBadInput, PlyElementWithoutPropertiesIsSkipped) {
+  const std::string dir = testing::MakeTempDir();
+  std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_faces_ascii.ply"));
+  cube.insert(cube.find("element vertex"), "element empty 44570718311\n");
+  WriteBytes(dir + "/empty.ply", cube);
+  MeshReadInfo info;
+  EXPECT_EQ(Read(dir + "/empty.ply", &info).num_triangles(), 12u);
+}
+
 // An ascii STL cut between two facets reads, with a warning the CAD reader passes on.
 TEST(MeshIoBadInput, AsciiStlWithoutEndsolidWarns) {
   const std::string cube = testing::ReadFile(testing::FixturePath("meshes/cube_ascii.stl"));
