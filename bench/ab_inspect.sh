@@ -14,22 +14,8 @@ model=$shared/realdata/nist-ctc02-step/nist_ctc_02_asme1_rc.stp
 [[ -f $model ]] || { echo "ab_inspect: $model not found (../shared/realdata absent): nothing to run" >&2; exit 0; }
 mkdir -p "$work"; cd "$work"
 export CADINSPECT_CACHE_DIR=$work/model-cache
-cat > sensor.yaml <<'EOS'
-points_per_profile: 400
-field_of_view_deg: 40
-standoff_mm: 600
-depth_of_field_mm: 900
-profile_step_mm: 0.45
-range_sigma_mm: 0.025
-max_incidence_deg: 80
-outlier_fraction: 0
-table: false
-EOS
-cat > tolerances.yaml <<'EOS'
-units: mm
-default: {lower: -0.3, upper: 0.3, min_coverage: 0.0, min_points: 10, required: false}
-EOS
-[[ -f scan.ply ]] || "$new" simulate --cad "$model" --sensor sensor.yaml --seed 1 --out scan.ply --truth truth.json >/dev/null 2>&1
+source "$here/nist_case.sh"
+NistCaseSetup "$new" "$model"
 run() {  # label executable
   rm -rf result
   local load; load=$(cut -d' ' -f1 /proc/loadavg)

@@ -20,25 +20,8 @@ fi
 mkdir -p "$work"
 cd "$work"
 export CADINSPECT_CACHE_DIR=$work/model-cache
-# One gantry view from 600 mm, a 400-ray fan every 0.45 mm: 1.02 M points on 127 faces.
-cat > sensor.yaml <<'EOF'
-points_per_profile: 400
-field_of_view_deg: 40
-standoff_mm: 600
-depth_of_field_mm: 900
-profile_step_mm: 0.45
-range_sigma_mm: 0.025
-max_incidence_deg: 80
-outlier_fraction: 0
-table: false
-EOF
-cat > tolerances.yaml <<'EOF'
-units: mm
-default: {lower: -0.3, upper: 0.3, min_coverage: 0.0, min_points: 10, required: false}
-EOF
-if [[ ! -f scan.ply ]]; then
-  "$bin" simulate --cad "$model" --sensor sensor.yaml --seed 1 --out scan.ply --truth truth.json >/dev/null
-fi
+source "$here/nist_case.sh"
+NistCaseSetup "$bin" "$model"
 # Each run writes a fresh result directory, as inspecting a new part does: replacing a previous
 # run's 160 MB points.csv would add the kernel's release of its cached pages (30-80 ms).
 for run in cold warm; do
